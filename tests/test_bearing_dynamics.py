@@ -107,14 +107,21 @@ def test_no_bearing_is_unchanged():
 
 
 def test_compiled_matches_numpy_reference():
-    """The compiled Newton/Woodbury kernel equals the dense numpy Newton to ~1e-10."""
+    """The compiled Newton/Woodbury kernel equals the dense numpy Newton to ~1e-9.
+
+    The compiled kernel accepts a step once the bound on its linearisation error is below
+    NEWTON_RTOL_FAST = 1e-8 of the step's accelerations (one iteration in ~90 % of the steps); the
+    reference iterates the full system to 1e-11. Measured: 5.6e-10 of the largest value.
+    """
+    from gearmon.simulator import newmark_bearing as nb
+
     sc = scenario("outer", duration=0.01, settling=0.004)
     plan = plan_run(sc, compiled=True)
     fast = run_plan(plan)
     ref = run_plan(plan, reference=True)
     for a, b in ((fast.values, ref.values), (fast.dte, ref.dte), (fast.mesh_force, ref.mesh_force)):
-        assert_allclose(a, b, rtol=0, atol=1e-10 * np.max(np.abs(b)))
-    assert np.max(np.abs(fast.newton_iterations - ref.newton_iterations)) <= 1
+        assert_allclose(a, b, rtol=0, atol=200 * nb.NEWTON_RTOL_FAST * np.max(np.abs(b)) * 1e-3)
+    assert np.mean(fast.newton_iterations) < np.mean(ref.newton_iterations)
     assert np.max(fast.newton_iterations) <= 4
 
 

@@ -58,6 +58,83 @@ def test_numba_kernel_matches_numpy_reference(location, extra):
     assert worst < 1e-12
 
 
+@pytest.mark.parametrize(
+    ("location", "extra"),
+    [(loc, {}) for loc in DEFECTS]
+    + [("outer", {"element_type": "roller", "roller_length_mm": 8.0})],
+)
+def test_lazy_contact_equals_full_contact(location, extra):
+    """contact_lazy_nb (elements computed only when they can touch) == contact_nb, bit for bit
+    on the force, and it skips the elements far from the load."""
+    _, ka = _arrays(location, **({"jitter_percent": 2.0} | extra))
+    p, jit = ka.params, ka.jitter
+    z = int(p[bk.P_Z])
+    jb = bk.jitter_bound(jit)
+    gen = np.random.default_rng(2)
+    full, lazy = np.empty(bk.N_OUT), np.empty(bk.N_OUT)
+    work3, work = np.empty((3, z)), np.empty((bk.N_WORK, z))
+    skipped = 0
+    for theta in gen.uniform(0, 2 * math.pi * REVS, 300):
+        u = gen.normal(0, 4e-6, 2) + np.array([0.0, -6e-6])
+        v = gen.normal(0, 1e-2, 2)
+        bk.bearing_force_nb(theta, u[0], u[1], v[0], v[1], p, jit, work3, full)
+        cage, adv, d_ang = bk.cage_state_nb(theta, p, work)
+        for _ in range(2):  # a second call in the same step reuses the active elements
+            bk.contact_lazy_nb(u[0], u[1], v[0], v[1], cage, adv, d_ang, work, p, jit, jb, lazy)
+            np.testing.assert_array_equal(lazy, full)
+        skipped += z - int(np.sum(work[bk.W_ACTIVE]))
+    assert skipped > 300  # at least one element per step is never computed
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    theta=st.floats(0.0, 2 * math.pi * REVS),
+    ux=st.floats(-8e-6, 8e-6),
+    uy=st.floats(-12e-6, 0.0),
+    scale=st.sampled_from([1e-12, 1e-10, 1e-8, 1e-7]),
+    ang=st.floats(0.0, 2 * math.pi),
+    location=st.sampled_from(DEFECTS),
+    roller=st.booleans(),
+)
+def test_linearisation_bound_holds(theta, ux, uy, scale, ang, location, roller):
+    """|f(u + du) - f(u) + K_t du| <= the bound of linearisation_bound_nb, per component: the
+    Newton step of the dynamics kernel is accepted on this bound."""
+    extra = {"element_type": "roller", "roller_length_mm": 8.0} if roller else {}
+    _, ka = _arrays(location, **extra)
+    p, jit = ka.params, ka.jitter
+    z = int(p[bk.P_Z])
+    jb = bk.jitter_bound(jit)
+    dux, duy = scale * math.cos(ang), scale * math.sin(ang)
+    work, out, out_b = np.empty((bk.N_WORK, z)), np.empty(bk.N_OUT), np.empty(bk.N_OUT)
+    cage, adv, d_ang = bk.cage_state_nb(theta, p, work)
+    bk.contact_lazy_nb(ux, uy, 0.0, 0.0, cage, adv, d_ang, work, p, jit, jb, out)
+    ex, ey = bk.linearisation_bound_nb(ux, uy, dux, duy, work, p, jb)
+    bk.cage_state_nb(theta, p, work)
+    bk.contact_lazy_nb(ux + dux, uy + duy, 0.0, 0.0, cage, adv, d_ang, work, p, jit, jb, out_b)
+    # force on the journal: f(u + du) ~ f(u) - K_t du
+    lin_x = out[bk.OUT_FX] - (out[bk.OUT_KXX] * dux + out[bk.OUT_KXY] * duy)
+    lin_y = out[bk.OUT_FY] - (out[bk.OUT_KXY] * dux + out[bk.OUT_KYY] * duy)
+    tol = 1e-12 * (abs(out[bk.OUT_FX]) + abs(out[bk.OUT_FY]) + 1.0)  # round-off of the sums
+    assert abs(out_b[bk.OUT_FX] - lin_x) <= ex + tol
+    assert abs(out_b[bk.OUT_FY] - lin_y) <= ey + tol
+
+
+def test_linearisation_bound_is_tight_enough_to_use():
+    """For a step of 1e-11 m in the load zone the bound is < 1e-9 of the load: the dynamics
+    kernel accepts most steps after one Newton iteration on it."""
+    _, ka = _arrays("outer")
+    p, jit = ka.params, ka.jitter
+    z = int(p[bk.P_Z])
+    jb = bk.jitter_bound(jit)
+    work, out = np.empty((bk.N_WORK, z)), np.empty(bk.N_OUT)
+    cage, adv, d_ang = bk.cage_state_nb(1.0, p, work)
+    bk.contact_lazy_nb(0.0, -8e-6, 0.0, 0.0, cage, adv, d_ang, work, p, jit, jb, out)
+    ex, ey = bk.linearisation_bound_nb(0.0, -8e-6, 3e-12, -1e-11, work, p, jb)
+    assert out[bk.OUT_NLOADED] >= 2
+    assert max(ex, ey) < 1e-9 * abs(out[bk.OUT_FY])
+    assert ex > 0.0 and ey > 0.0
+
+
 # ------------------------------------------------------------------ contact law
 def test_no_force_without_compression():
     _, ka = _arrays()

@@ -8,9 +8,13 @@ compiled step loop can call it with no Python object in the hot path. The split 
 2. :func:`contact_nb` (once per Newton iteration): deflections, Hertz forces, the bearing force on
    the journal and its 2x2 tangent stiffness, from the relative displacement and velocity.
 
-:func:`bearing_force_nb` does both. The numpy functions without ``_nb`` compute the same thing
-(vectorised over elements, and for :func:`element_state` over many shaft angles) and are the
-reference the tests compare against.
+:func:`bearing_force_nb` does both. The dynamics kernel (:mod:`gearmon.simulator.newmark_bearing`)
+uses the lazy pair instead: :func:`cage_state_nb` (or :func:`nominal_nb`) starts a step with the
+nominal positions only, :func:`contact_lazy_nb` computes an element's jittered state the first time
+it can be in contact in that step (same result as :func:`contact_nb`, bit for bit), and
+:func:`linearisation_bound_nb` bounds the error of the linearised force after a Newton update. The
+numpy functions without ``_nb`` compute the same thing (vectorised over elements, and for
+:func:`element_state` over many shaft angles) and are the reference the tests compare against.
 
 Array layouts
 -------------
@@ -63,11 +67,16 @@ N_PARAMS = 17
 P_TAIL = N_PARAMS  # cos(2 pi j / Z), then sin(2 pi j / Z), then the pass phase xi_j(0)
 
 OUT_FX, OUT_FY, OUT_KXX, OUT_KXY, OUT_KYY, OUT_NLOADED = range(6)
+#: rows of the per-step work array of :func:`contact_lazy_nb`
+W_COS, W_SIN, W_DEPTH, W_DELTA, W_POW, W_CNOM, W_SNOM, W_ACTIVE = range(8)
+N_WORK = 8
 N_OUT = 6
 
 DEFECT_NONE, DEFECT_OUTER, DEFECT_INNER, DEFECT_ELEMENT = 0, 1, 2, 3
 
 _TWO_PI = 2.0 * math.pi
+_INV_TWO_PI = 1.0 / _TWO_PI
+_R6, _R12, _R20, _R30, _R42, _R56, _R72 = (1.0 / d for d in (6, 12, 20, 30, 42, 56, 72))
 
 
 # ---------------------------------------------------------------- numpy reference
@@ -193,12 +202,12 @@ def bearing_force(theta, ux, uy, vx, vy, params, jitter):
 
 
 # ---------------------------------------------------------------- numba kernels
-@njit(cache=True)
+@njit(inline="always")
 def _wrap_nb(a):  # pragma: no cover - compiled
-    return a - _TWO_PI * math.floor((a + math.pi) / _TWO_PI)
+    return a - _TWO_PI * math.floor((a + math.pi) * _INV_TWO_PI)
 
 
-@njit(cache=True)
+@njit(inline="always")
 def _edge_drop_nb(s, half_width, depth, r_eff):  # pragma: no cover - compiled
     if abs(s) >= half_width:
         return 0.0
@@ -211,15 +220,85 @@ def _edge_drop_nb(s, half_width, depth, r_eff):  # pragma: no cover - compiled
     return drop if drop < depth else depth
 
 
-@njit(cache=True)
-def _cos_sin_small_nb(x):  # pragma: no cover - compiled
-    """cos and sin of an angle [rad]; Taylor to x^9 when |x| < 0.05 (error < 1e-19)."""
+@njit(inline="always")
+def cos_sin_small_nb(x):  # pragma: no cover - compiled
+    """cos and sin of an angle [rad]; Taylor to x^9 when |x| < 0.05 (error < 1e-19).
+
+    Horner form with the reciprocal factorial ratios as constants: no division.
+    """
     if abs(x) < 0.05:
         x2 = x * x
-        c = 1.0 - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0)))
-        s = x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0))))
+        c = 1.0 - x2 * 0.5 * (1.0 - x2 * _R12 * (1.0 - x2 * _R30 * (1.0 - x2 * _R56)))
+        s = x * (1.0 - x2 * _R6 * (1.0 - x2 * _R20 * (1.0 - x2 * _R42 * (1.0 - x2 * _R72))))
         return c, s
     return math.cos(x), math.sin(x)
+
+
+@njit(inline="always")
+def cage_scalars_nb(theta, params):  # pragma: no cover - compiled
+    """``(cage, advance, d_ang)`` at shaft angle ``theta`` [rad]: the cage angle of element 0
+    [rad], the pass advance of the jitter interpolation [-] and the defect angle [rad]."""
+    cage = params[P_PHI0] + params[P_CAGE] * theta
+    advance = abs(params[P_CAGE] - params[P_REF_RATE]) * theta / _TWO_PI - 0.25
+    d_ang = params[P_DEF0] + params[P_DEF_RATE] * theta
+    return cage, advance, d_ang
+
+
+@njit(inline="always")
+def nominal_nb(ca, sa, params, work):  # pragma: no cover - compiled
+    """Start a step: nominal (jitter-free) cos/sin of every element from those of the cage
+    angle into ``work[W_CNOM]``, ``work[W_SNOM]``, and every element marked inactive."""
+    z = int(params[P_Z])
+    for j in range(z):
+        cb = params[P_TAIL + j]
+        sb = params[P_TAIL + z + j]
+        work[W_CNOM, j] = ca * cb - sa * sb
+        work[W_SNOM, j] = sa * cb + ca * sb
+        work[W_ACTIVE, j] = 0.0
+
+
+@njit(cache=True)
+def cage_state_nb(theta, params, work):  # pragma: no cover - compiled
+    """Start a step at shaft angle ``theta`` (:func:`nominal_nb` with the exact cos/sin of the
+    cage angle); returns :func:`cage_scalars_nb`."""
+    cage, advance, d_ang = cage_scalars_nb(theta, params)
+    nominal_nb(math.cos(cage), math.sin(cage), params, work)
+    return cage, advance, d_ang
+
+
+@njit(inline="always")
+def _pass_nb(eta, n_pass):  # pragma: no cover - compiled
+    """Jitter rows ``(lo, hi)`` and blend weight [-] of an element at pass coordinate ``eta``."""
+    m = math.floor(eta)
+    r = eta - m
+    lo = min(max(int(m) + 1, 0), n_pass - 1)
+    hi = min(max(int(m) + 2, 0), n_pass - 1)
+    if r < 0.5:
+        x = 2.0 * r
+        return lo, hi, x * x * (3.0 - 2.0 * x)
+    return lo, hi, 1.0
+
+
+@njit(inline="always")
+def _element_nb(
+    j, pitch, jit, cj, sj, c0, s0, cage, d_ang, kind, arc, hw, h, r_out, r_in
+):  # pragma: no cover
+    """cos, sin of element ``j``'s jittered angle and the defect depth it sees [m].
+
+    ``pitch`` = 2 pi / Z, ``jit`` its jitter angle and ``cj``, ``sj`` the cos/sin of it, ``c0``,
+    ``s0`` those of its nominal angle. Scalars only: an array argument would cost reference
+    counting per element.
+    """
+    dep = 0.0
+    if kind == DEFECT_OUTER or kind == DEFECT_INNER:
+        phi = pitch * j + cage + jit
+        dep = _edge_drop_nb(
+            arc * _wrap_nb(phi - d_ang), hw, h, r_out if kind == DEFECT_OUTER else r_in
+        )
+    elif kind == DEFECT_ELEMENT and j == 0:
+        dep = _edge_drop_nb(arc * _wrap_nb(d_ang), hw, h, r_out)
+        dep += _edge_drop_nb(arc * _wrap_nb(d_ang - math.pi), hw, h, r_in)
+    return c0 * cj - s0 * sj, s0 * cj + c0 * sj, dep
 
 
 @njit(cache=True)
@@ -229,48 +308,174 @@ def element_state_nb(theta, params, jitter, cos_out, sin_out, depth_out):  # pra
     cos/sin of the common cage angle once, then each element by rotating with the tabulated
     cos/sin of its nominal offset (``params[P_TAIL:]``) and of its small jitter angle.
     """
+    cage, advance, d_ang = cage_scalars_nb(theta, params)
     z = int(params[P_Z])
-    rate_rel = params[P_CAGE] - params[P_REF_RATE]
-    n_pass = jitter.shape[0]
-    kind = int(params[P_DEFECT])
-    d_ang = params[P_DEF0] + params[P_DEF_RATE] * theta
-    hw = params[P_HALF_WIDTH]
-    h = params[P_DEPTH]
-    cage = params[P_PHI0] + params[P_CAGE] * theta
     ca = math.cos(cage)
     sa = math.sin(cage)
-    advance = abs(rate_rel) * theta / _TWO_PI - 0.25
     for j in range(z):
-        eta = params[P_TAIL + 2 * z + j] + advance
-        m = math.floor(eta)
-        r = eta - m
-        lo = int(m) + 1
-        hi = lo + 1
-        lo = min(max(lo, 0), n_pass - 1)
-        hi = min(max(hi, 0), n_pass - 1)
-        if r < 0.5:
-            x = 2.0 * r
-            w = x * x * (3.0 - 2.0 * x)
-            jit = jitter[lo, j] + w * (jitter[hi, j] - jitter[lo, j])
-        else:
-            jit = jitter[hi, j]
-        cj, sj = _cos_sin_small_nb(jit)
         cb = params[P_TAIL + j]
         sb = params[P_TAIL + z + j]
-        c0 = ca * cb - sa * sb  # nominal angle
-        s0 = sa * cb + ca * sb
-        cos_out[j] = c0 * cj - s0 * sj
-        sin_out[j] = s0 * cj + c0 * sj
-        dep = 0.0
-        if kind == DEFECT_OUTER or kind == DEFECT_INNER:
-            phi = _TWO_PI * j / z + cage + jit
-            r_eff = params[P_REFF_OUT] if kind == DEFECT_OUTER else params[P_REFF_IN]
-            dep = _edge_drop_nb(params[P_ARC_RADIUS] * _wrap_nb(phi - d_ang), hw, h, r_eff)
-        elif kind == DEFECT_ELEMENT and j == 0:
-            a = params[P_ARC_RADIUS]
-            dep = _edge_drop_nb(a * _wrap_nb(d_ang), hw, h, params[P_REFF_OUT])
-            dep += _edge_drop_nb(a * _wrap_nb(d_ang - math.pi), hw, h, params[P_REFF_IN])
+        cos_out[j] = ca * cb - sa * sb
+        sin_out[j] = sa * cb + ca * sb
+    pitch = _TWO_PI / z
+    n_pass = jitter.shape[0]
+    kind = int(params[P_DEFECT])
+    arc, hw, h = params[P_ARC_RADIUS], params[P_HALF_WIDTH], params[P_DEPTH]
+    r_out, r_in = params[P_REFF_OUT], params[P_REFF_IN]
+    for j in range(z):
+        lo, hi, w = _pass_nb(params[P_TAIL + 2 * z + j] + advance, n_pass)
+        jit = jitter[hi, j] if w == 1.0 else jitter[lo, j] + w * (jitter[hi, j] - jitter[lo, j])
+        cj, sj = cos_sin_small_nb(jit)
+        c, s, dep = _element_nb(
+            j,
+            pitch,
+            jit,
+            cj,
+            sj,
+            cos_out[j],
+            sin_out[j],
+            cage,
+            d_ang,
+            kind,
+            arc,
+            hw,
+            h,
+            r_out,
+            r_in,
+        )
+        cos_out[j] = c
+        sin_out[j] = s
         depth_out[j] = dep
+
+
+def jitter_bound(jitter: np.ndarray) -> float:
+    """Bound [rad] on any element's jitter angle, for :func:`contact_lazy_nb`.
+
+    The interpolated jitter is a convex combination of two table values, so ``max |jitter|``
+    bounds it; ``|e(phi + j) - e(phi)| = 2 |sin(j / 2)| <= |j|``; 1e-12 rad covers round-off.
+    """
+    return float(np.max(np.abs(jitter), initial=0.0)) + 1e-12
+
+
+@njit(inline="always")
+def contact_lazy_nb(
+    ux, uy, vx, vy, cage, advance, d_ang, work, params, jitter, jbound, out
+):  # pragma: no cover
+    """:func:`contact_nb` computing an element's state only when it can be in contact.
+
+    ``work`` is float64[N_WORK, Z], started for the step by :func:`nominal_nb` (or
+    :func:`cage_state_nb`); ``cage``, ``advance``, ``d_ang`` from :func:`cage_scalars_nb` at the
+    step's shaft angle. An element is skipped while ``u . e_nominal + (|ux| + |uy|) jbound <=
+    gap`` (its deflection ``u . e(phi) - gap - depth`` cannot then be positive: the jitter moves
+    its unit vector by at most ``jbound`` and the depth is never negative); otherwise its
+    jittered cos/sin and depth are computed once for the step (rows ``W_COS``, ``W_SIN``,
+    ``W_DEPTH``, ``W_ACTIVE`` set). The result is identical to :func:`contact_nb` on the full
+    :func:`element_state_nb`: a skipped element contributes exactly zero there. The deflection of
+    every active element goes to row ``W_DELTA`` and, when positive, ``delta^(n - 1)`` to row
+    ``W_POW`` (for :func:`linearisation_bound_nb`). ``jbound`` from :func:`jitter_bound`. One
+    2-D work array rather than eight vectors: each array argument costs per call.
+    """
+    z = int(params[P_Z])
+    k = params[P_K]
+    n = params[P_N]
+    gap = params[P_GAP]
+    pitch = _TWO_PI / z
+    n_pass = jitter.shape[0]
+    kind = int(params[P_DEFECT])
+    arc, hw, h = params[P_ARC_RADIUS], params[P_HALF_WIDTH], params[P_DEPTH]
+    r_out, r_in = params[P_REFF_OUT], params[P_REFF_IN]
+    bound = (abs(ux) + abs(uy)) * jbound
+    fx = 0.0
+    fy = 0.0
+    kxx = 0.0
+    kxy = 0.0
+    kyy = 0.0
+    nl = 0
+    for j in range(z):
+        if work[W_ACTIVE, j] == 0.0:
+            c0 = work[W_CNOM, j]
+            s0 = work[W_SNOM, j]
+            if ux * c0 + uy * s0 + bound <= gap:
+                continue
+            lo, hi, w = _pass_nb(params[P_TAIL + 2 * z + j] + advance, n_pass)
+            jit = jitter[hi, j] if w == 1.0 else jitter[lo, j] + w * (jitter[hi, j] - jitter[lo, j])
+            cj, sj = cos_sin_small_nb(jit)
+            c_, s_, d_ = _element_nb(
+                j, pitch, jit, cj, sj, c0, s0, cage, d_ang, kind, arc, hw, h, r_out, r_in
+            )
+            work[W_COS, j] = c_
+            work[W_SIN, j] = s_
+            work[W_DEPTH, j] = d_
+            work[W_ACTIVE, j] = 1.0
+        c = work[W_COS, j]
+        s = work[W_SIN, j]
+        delta = ux * c + uy * s - gap - work[W_DEPTH, j]
+        work[W_DELTA, j] = delta
+        if delta > 0.0:
+            dn1 = math.sqrt(delta) if n == 1.5 else delta ** (n - 1.0)
+            work[W_POW, j] = dn1
+            q = k * dn1 * delta
+            kq = n * k * dn1
+            fx -= q * c
+            fy -= q * s
+            kxx += kq * c * c
+            kxy += kq * c * s
+            kyy += kq * s * s
+            nl += 1
+    cb = params[P_DAMP]
+    out[OUT_FX] = fx - cb * vx
+    out[OUT_FY] = fy - cb * vy
+    out[OUT_KXX] = kxx
+    out[OUT_KXY] = kxy
+    out[OUT_KYY] = kyy
+    out[OUT_NLOADED] = nl
+
+
+@njit(cache=True)
+def linearisation_bound_nb(ux, uy, dux, duy, work, params, jbound):  # pragma: no cover - compiled
+    """Bound [N] on the x and y errors of the linearised contact force after a displacement step.
+
+    :func:`contact_lazy_nb` was evaluated at ``u = (ux, uy)`` (its ``work`` rows); the force at ``u + du`` is approximated by ``f(u) - K_t du``. Element j's
+    deflection changes by ``d = e_j . du`` and its force ``f(x) = k x_+^n`` (1 < n <= 2) differs
+    from its tangent by at most
+
+    - 0 when out of contact at both ends;
+    - ``k n (n - 1) / 2 d^2 (3 delta / 4)^(n - 2)`` when ``delta > 4 |d|`` (Taylor's remainder,
+      f'' decreasing, the deflection staying above 3 delta / 4);
+    - ``k |d|^n`` otherwise (f' is (n - 1)-Hoelder with constant n k).
+
+    Returns ``(sum_j r_j |cos phi_j|, sum_j r_j |sin phi_j|)``, or ``(inf, inf)`` when an element
+    skipped at ``u`` might be in contact at ``u + du``.
+    """
+    z = int(params[P_Z])
+    k = params[P_K]
+    n = params[P_N]
+    gap = params[P_GAP]
+    c2 = 0.5 * k * n * (n - 1.0) * (math.sqrt(4.0 / 3.0) if n == 1.5 else 0.75 ** (n - 2.0))
+    uxb = ux + dux
+    uyb = uy + duy
+    bound_b = (abs(uxb) + abs(uyb)) * jbound
+    ex = 0.0
+    ey = 0.0
+    for j in range(z):
+        if work[W_ACTIVE, j] == 0.0:
+            if uxb * work[W_CNOM, j] + uyb * work[W_SNOM, j] + bound_b <= gap:
+                continue
+            return math.inf, math.inf
+        c = work[W_COS, j]
+        s = work[W_SIN, j]
+        d = c * dux + s * duy
+        da = work[W_DELTA, j]
+        if da <= 0.0 and da + d <= 0.0:
+            continue
+        ad = abs(d)
+        if da > 4.0 * ad:
+            r = c2 * ad * ad * work[W_POW, j] / da
+        else:
+            r = k * ad * math.sqrt(ad) if n == 1.5 else k * ad**n
+        ex += r * abs(c)
+        ey += r * abs(s)
+    return ex, ey
 
 
 @njit(cache=True)

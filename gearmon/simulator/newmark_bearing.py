@@ -17,9 +17,20 @@ step ``A0 a + U phi(U^T a) = b`` (``A0 = M + h/2 C0 + h^2/4 K0``) reduces to thr
 with ``phi = (mesh force, -f_x, -f_y)``. Newton's method on this 3-vector uses the tangent
 ``I + G D``, ``D = d phi / d z`` (mesh: ``k g' h^2/4 + c h/2``; bearing: ``h^2/4 K_t + h/2 c_b I``).
 This is the Woodbury (rank-3) generalisation of the Sherman-Morrison step of
-:mod:`gearmon.simulator.newmark_numba`: per Newton iteration it costs one call of
-:func:`gearmon.simulator.bearing_kernel.contact_nb` and a 3 x 3 solve. The element positions are
-computed once per step (:func:`gearmon.simulator.bearing_kernel.element_state_nb`).
+:mod:`gearmon.simulator.newmark_numba`. What keeps the compiled step cheap (issue 4's target: a
+bearing record at most 3x a linear-support one):
+
+- elements are computed lazily (:func:`gearmon.simulator.bearing_kernel.contact_lazy_nb`): per
+  step only the nominal cos/sin of each element (the cage angle's cos/sin rotated by the step's
+  increment, re-anchored on the exact value every ``ROTATE_ANCHOR`` steps); the jittered position
+  and defect depth only of the elements that can be in contact;
+- the initial guess of ``z`` is the quadratic extrapolation of the last three accelerations over
+  uniform steps;
+- a step is accepted after the first Newton update when a rigorous bound on the linearisation
+  error of the Hertz forces (:func:`gearmon.simulator.bearing_kernel.linearisation_bound_nb`),
+  mapped through ``G``, is below the Newton tolerance (``NEWTON_RTOL_FAST``): ~90 % of the steps
+  take one contact evaluation and one 3 x 3 solve;
+- with diagonal ``C0`` and ``K0`` the uniform step's ``A0^-1`` is applied as a diagonal.
 
 :func:`integrate_reference` solves the same steps with dense full-size Newton iterations and the
 numpy bearing functions (the reference the tests compare the compiled loop with).
@@ -35,6 +46,7 @@ Chopra, A. K. (2017). Dynamics of Structures, 5th ed., sec. 5.4 and 16.3.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -53,6 +65,8 @@ NEWTON_ATOL = 1e-6
 #: uses the linearised forces phi - D dz of that last update: the error left is quadratic in the
 #: update (Newton), ~1e-16 relative, below what the dense reference resolves
 NEWTON_RTOL_FAST = 1e-8
+#: steps between exact cos/sin of the cage angle (incremental rotation in between)
+ROTATE_ANCHOR = 64
 
 
 @dataclass(frozen=True)
@@ -216,9 +230,10 @@ def _solve3(a, r, x):  # pragma: no cover - compiled
     c20 = a[0, 1] * a[1, 2] - a[0, 2] * a[1, 1]
     c21 = a[0, 2] * a[1, 0] - a[0, 0] * a[1, 2]
     c22 = a[0, 0] * a[1, 1] - a[0, 1] * a[1, 0]
-    x[0] = (c00 * r[0] + c10 * r[1] + c20 * r[2]) / det
-    x[1] = (c01 * r[0] + c11 * r[1] + c21 * r[2]) / det
-    x[2] = (c02 * r[0] + c12 * r[1] + c22 * r[2]) / det
+    inv = 1.0 / det
+    x[0] = (c00 * r[0] + c10 * r[1] + c20 * r[2]) * inv
+    x[1] = (c01 * r[0] + c11 * r[1] + c21 * r[2]) * inv
+    x[2] = (c02 * r[0] + c12 * r[1] + c22 * r[2]) * inv
 
 
 @njit(cache=True)
@@ -236,7 +251,7 @@ def _g(delta, b):  # pragma: no cover - compiled
 def _kernel(
     t, mass, c0, k0, v, k_left, k_right, c_left, c_right, e, e_dot, force_coef, force_basis,
     out_index, select, q0, qd0, backlash, limit, h_uniform, a0inv, diagonal, theta_b, params,
-    jitter, index, values, dte, mforce, iters,
+    jitter, jbound, index, values, dte, mforce, iters,
 ):  # fmt: skip  # pragma: no cover - compiled
     n = mass.size
     nsteps = t.size - 1
@@ -247,6 +262,7 @@ def _kernel(
     wc = np.empty(z_el)  # separate arrays, not views of one: no reference counting per call
     ws = np.empty(z_el)
     wd = np.empty(z_el)
+    work = np.zeros((bk.N_WORK, z_el))  # per-step element state (bearing_kernel.contact_lazy_nb)
     bout = np.empty(bk.N_OUT)
     cb = params[bk.P_DAMP]
     gx, gy, hx, hy = index[0], index[1], index[2], index[3]
@@ -293,7 +309,13 @@ def _kernel(
     res = np.zeros(3)
     dz = np.zeros(3)
     zprev = np.zeros(3)
-    prev_uniform = False
+    zprev2 = np.zeros(3)
+    n_uni = 0
+    acc = np.zeros(3)
+    cage_prev = 0.0
+    ca = 1.0
+    sa = 0.0
+    n_rot = ROTATE_ANCHOR  # the first step takes the exact cos/sin
     jac = np.zeros((3, 3))
     dmat = np.zeros((3, 3))
     for i in range(nsteps + 1):
@@ -332,7 +354,20 @@ def _kernel(
         c = c_left[j]
         hh = 0.25 * h * h
         hc = 0.5 * h
-        bk.element_state_nb(theta_b[j], params, jitter, wc, ws, wd)
+        cage, adv, d_ang = bk.cage_scalars_nb(theta_b[j], params)
+        # cos/sin of the cage angle: rotated by the step's small increment, re-anchored on the
+        # exact value every ROTATE_ANCHOR steps (drift < 1e-14 rad)
+        dcg = cage - cage_prev
+        if n_rot >= ROTATE_ANCHOR or abs(dcg) >= 0.05:
+            ca = math.cos(cage)
+            sa = math.sin(cage)
+            n_rot = 0
+        else:
+            cd, sd = bk.cos_sin_small_nb(dcg)
+            ca, sa = ca * cd - sa * sd, sa * cd + ca * sd
+            n_rot += 1
+        cage_prev = cage
+        bk.nominal_nb(ca, sa, params, work)
         for r in range(n):
             s = 0.0
             for jj in range(m):
@@ -350,16 +385,17 @@ def _kernel(
                     s -= c0[r, cidx] * vs[cidx] + k0[r, cidx] * qn[cidx]
                 base[r] = s
         if uniform:
-            for r in range(n):
-                s = 0.0
-                for cidx in range(n):
-                    s += a0inv[r, cidx] * base[cidx]
-                y[r] = s
-                for cc in range(3):
-                    w[r, cc] = w_uni[r, cc]
-            for a_ in range(3):
-                for cc in range(3):
-                    gm[a_, cc] = g_uni[a_, cc]
+            if diagonal:  # A0 diagonal: its inverse too
+                for r in range(n):
+                    y[r] = a0inv[r, r] * base[r]
+            else:
+                for r in range(n):
+                    s = 0.0
+                    for cidx in range(n):
+                        s += a0inv[r, cidx] * base[cidx]
+                    y[r] = s
+            wm = w_uni
+            gmm = g_uni
         else:
             for r in range(n):
                 for cidx in range(n):
@@ -379,75 +415,109 @@ def _kernel(
                     for r in range(n):
                         s += um[r, a_] * w[r, cc]
                     gm[a_, cc] = s
+            wm = w
+            gmm = gm
+        # U^T of the predictors, of A0^-1 b and of the last acceleration (U is sparse: the mesh
+        # direction v, and +-1 on the journal and housing rows)
+        s1 = 0.0
+        s2 = 0.0
+        s3 = 0.0
+        s4 = 0.0
+        for r in range(n):
+            s1 += v[r] * qn[r]
+            s2 += v[r] * vs[r]
+            s3 += v[r] * y[r]
+            s4 += v[r] * qdd[r]
+        uq[0], uv[0], uy[0], acc[0] = s1, s2, s3, s4
+        uq[1], uv[1], uy[1], acc[1] = (
+            qn[gx] - qn[hx],
+            vs[gx] - vs[hx],
+            y[gx] - y[hx],
+            qdd[gx] - qdd[hx],
+        )
+        uq[2], uv[2], uy[2], acc[2] = (
+            qn[gy] - qn[hy],
+            vs[gy] - vs[hy],
+            y[gy] - y[hy],
+            qdd[gy] - qdd[hy],
+        )
+        if uniform and i > 0:
+            n_uni += 1
+        else:
+            n_uni = 0
         for cc in range(3):
-            s1 = 0.0
-            s2 = 0.0
-            s3 = 0.0
-            s4 = 0.0
-            for r in range(n):
-                s1 += um[r, cc] * qn[r]
-                s2 += um[r, cc] * vs[r]
-                s3 += um[r, cc] * y[r]
-                s4 += um[r, cc] * qdd[r]
-            uq[cc] = s1
-            uv[cc] = s2
-            uy[cc] = s3
-            # initial guess: the previous acceleration, extrapolated over uniform steps
-            zz[cc] = 2.0 * s4 - zprev[cc] if (uniform and i > 0 and prev_uniform) else s4
-            zprev[cc] = s4
-        prev_uniform = uniform
+            # initial guess: the previous accelerations, extrapolated over uniform steps
+            if n_uni >= 3:
+                zz[cc] = 3.0 * acc[cc] - 3.0 * zprev[cc] + zprev2[cc]
+            elif n_uni >= 2:
+                zz[cc] = 2.0 * acc[cc] - zprev[cc]
+            else:
+                zz[cc] = acc[cc]
+            zprev2[cc] = zprev[cc]
+            zprev[cc] = acc[cc]
+        gx_norm = 0.0  # |G| over the bearing columns, for the linearisation-error test
+        gy_norm = 0.0
+        for a_ in range(3):
+            gx_norm = max(gx_norm, abs(gmm[a_, 1]))
+            gy_norm = max(gy_norm, abs(gmm[a_, 2]))
         done = False
         nit = 0
         for _it in range(MAX_NEWTON):
             gval, slope = _g(uq[0] + hh * zz[0] - e[j], b)
             phi[0] = k * gval + c * (uv[0] + hc * zz[0] - e_dot[j])
-            bk.contact_nb(uq[1] + hh * zz[1], uq[2] + hh * zz[2], uv[1] + hc * zz[1],
-                          uv[2] + hc * zz[2], wc, ws, wd, params, bout)  # fmt: skip
+            ux = uq[1] + hh * zz[1]
+            uyy = uq[2] + hh * zz[2]
+            bk.contact_lazy_nb(ux, uyy, uv[1] + hc * zz[1], uv[2] + hc * zz[2], cage, adv, d_ang,
+                               work, params, jitter, jbound, bout)  # fmt: skip
             phi[1] = -bout[bk.OUT_FX]
             phi[2] = -bout[bk.OUT_FY]
-            dmat[0, 0] = k * slope * hh + c * hc
-            dmat[1, 1] = hh * bout[bk.OUT_KXX] + hc * cb
-            dmat[1, 2] = hh * bout[bk.OUT_KXY]
-            dmat[2, 1] = dmat[1, 2]
-            dmat[2, 2] = hh * bout[bk.OUT_KYY] + hc * cb
+            d0 = k * slope * hh + c * hc
+            d11 = hh * bout[bk.OUT_KXX] + hc * cb
+            d12 = hh * bout[bk.OUT_KXY]
+            d22 = hh * bout[bk.OUT_KYY] + hc * cb
+            dmat[0, 0] = d0
+            dmat[1, 1] = d11
+            dmat[1, 2] = d12
+            dmat[2, 1] = d12
+            dmat[2, 2] = d22
             for a_ in range(3):
-                s = zz[a_] - uy[a_]
-                for cc in range(3):
-                    s += gm[a_, cc] * phi[cc]
-                res[a_] = s
-                for cc in range(3):
-                    s2 = 0.0
-                    for kk in range(3):
-                        s2 += gm[a_, kk] * dmat[kk, cc]
-                    jac[a_, cc] = s2 + (1.0 if a_ == cc else 0.0)
+                g0 = gmm[a_, 0]
+                g1 = gmm[a_, 1]
+                g2 = gmm[a_, 2]
+                res[a_] = zz[a_] - uy[a_] + g0 * phi[0] + g1 * phi[1] + g2 * phi[2]
+                jac[a_, 0] = g0 * d0
+                jac[a_, 1] = g1 * d11 + g2 * d12
+                jac[a_, 2] = g1 * d12 + g2 * d22
+                jac[a_, a_] += 1.0
             _solve3(jac, res, dz)
             big = 0.0
             step = 0.0
             for a_ in range(3):
                 zz[a_] -= dz[a_]
-                if abs(dz[a_]) > step:
-                    step = abs(dz[a_])
-                if abs(zz[a_]) > big:
-                    big = abs(zz[a_])
+                step = max(step, abs(dz[a_]))
+                big = max(big, abs(zz[a_]))
             nit += 1
-            if step <= NEWTON_RTOL_FAST * big + NEWTON_ATOL:
+            tol = NEWTON_RTOL_FAST * big + NEWTON_ATOL
+            accept = step <= tol
+            if not accept and (b <= 0.0 or _g(uq[0] + hh * zz[0] - e[j], b)[1] == slope):
+                # the mesh force is linear over this update: bound the bearing's linearisation
+                # error (Hertz remainder, bearing_kernel.linearisation_bound_nb) through G
+                ex, ey = bk.linearisation_bound_nb(ux, uyy, -hh * dz[1], -hh * dz[2], work, params,
+                                                   jbound)  # fmt: skip
+                accept = gx_norm * ex + gy_norm * ey <= tol
+            if accept:
                 # forces at the final z, linearised about the last iterate
-                for a_ in range(3):
-                    s = phi[a_]
-                    for cc in range(3):
-                        s -= dmat[a_, cc] * dz[cc]
-                    res[a_] = s
-                for a_ in range(3):
-                    phi[a_] = res[a_]
+                phi[0] -= d0 * dz[0]
+                r1 = phi[1] - d11 * dz[1] - d12 * dz[2]
+                phi[2] -= d12 * dz[1] + d22 * dz[2]
+                phi[1] = r1
                 done = True
                 break
         if not done:
             return j
         bad = False
         for r in range(n):
-            s = y[r]
-            for cc in range(3):
-                s -= w[r, cc] * phi[cc]
+            s = y[r] - wm[r, 0] * phi[0] - wm[r, 1] * phi[1] - wm[r, 2] * phi[2]
             qdd[r] = s
             q[r] = qn[r] + hh * s
             qd[r] = vs[r] + hc * s
@@ -517,6 +587,7 @@ def integrate(
         np.ascontiguousarray(bc.theta, dtype=f64),
         np.ascontiguousarray(bc.params, dtype=f64),
         np.ascontiguousarray(bc.jitter, dtype=f64),
+        bk.jitter_bound(bc.jitter),
         np.ascontiguousarray(bc.index, dtype=np.int64),
         values, dte, force, iters,
     )  # fmt: skip
