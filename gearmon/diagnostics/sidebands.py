@@ -49,7 +49,7 @@ from gearmon.diagnostics.io import check_duration
 from gearmon.diagnostics.spectra import Spectrum, amplitude_spectrum, peak_near
 from gearmon.errors import SignalError, check_positive
 
-__all__ = ["Line", "SidebandAnalysis", "sideband_analysis"]
+__all__ = ["Line", "SidebandAnalysis", "sideband_analysis", "sideband_lines"]
 
 
 @dataclass(frozen=True)
@@ -209,6 +209,53 @@ def sideband_analysis(
     a = np.asarray(x, dtype=np.float64)
     if a.ndim != 1:
         raise SignalError(f"sideband analysis takes a 1-D signal, got shape {a.shape}")
+    return sideband_lines(
+        amplitude_spectrum(a, fs, window=window),
+        std=float(np.std(a)),
+        shaft_hz=shaft_hz,
+        teeth=teeth,
+        harmonics=harmonics,
+        sidebands=sidebands,
+        modulations=modulations,
+        tolerance_hz=tolerance_hz,
+    )
+
+
+def sideband_lines(
+    spec: Spectrum,
+    *,
+    std: float,
+    shaft_hz: float,
+    teeth: tuple[int, int],
+    harmonics: int = 3,
+    sidebands: int = 3,
+    modulations: tuple[float, ...] = (),
+    tolerance_hz: float | None = None,
+) -> SidebandAnalysis:
+    """Read mesh harmonics and sidebands from a given amplitude spectrum (see :func:`sideband_analysis`).
+
+    For a spectrum that is not that of one whole signal, e.g. the segment-averaged spectrum of
+    :mod:`gearmon.diagnostics.averaging`; the resolution requirement (two periods of the slowest
+    modulation) applies to the analysed length ``spec.n_samples / spec.fs``.
+
+    Parameters
+    ----------
+    spec : Spectrum
+        One-sided amplitude spectrum (:func:`gearmon.diagnostics.spectra.amplitude_spectrum`).
+    std : float
+        Standard deviation of the signal [signal units], the denominator of the SLF.
+    shaft_hz, teeth, harmonics, sidebands, modulations, tolerance_hz
+        As in :func:`sideband_analysis`.
+
+    Returns
+    -------
+    SidebandAnalysis
+
+    References
+    ----------
+    As :func:`sideband_analysis`.
+    """
+    fs = spec.fs
     f = gear_frequencies(shaft_hz, teeth)
     fm, f1, f2 = f["mesh_hz"], f["pinion_shaft_hz"], f["gear_shaft_hz"]
     nyq = fs / 2.0
@@ -225,11 +272,10 @@ def sideband_analysis(
         raise SignalError(f"harmonics and sidebands must be >= 1, got {harmonics}, {sidebands}")
     slowest = min(sources.values())
     check_duration(
-        a.size / fs,
+        spec.n_samples / fs,
         2.0 / slowest,
         what=f"two periods of the slowest modulation ({slowest:g} Hz) needed to resolve its sidebands",
     )
-    spec = amplitude_spectrum(a, fs, window=window)
     tol = 2.0 * spec.resolution_hz if tolerance_hz is None else float(tolerance_hz)
     tol = min(tol, 0.4 * slowest)
 
@@ -247,7 +293,6 @@ def sideband_analysis(
     ser_h: dict[str, tuple[float, ...]] = {}
     si: dict[str, float] = {}
     slf: dict[str, float] = {}
-    std = float(np.std(a))
     for src, fmod in sources.items():
         sers = []
         for k in range(1, kmax + 1):
