@@ -68,6 +68,8 @@ __all__ = [
     "find_peaks",
     "linear_prediction_residual",
     "preprocess",
+    "ses_amplitude",
+    "ses_result",
     "squared_envelope_spectrum",
     "tsa_residual",
 ]
@@ -346,21 +348,92 @@ def squared_envelope_spectrum(
     (40.0, 1.0)
     """
     fs = check_positive("fs [Hz]", fs)
-    a = _as_signal(x)
     lo, hi = check_band(band, fs) if band is not None else (0.0, fs / 2.0)
     check_choice("window", window, ("hann", "boxcar"))
     check_choice("preprocess", preprocess_method, PREPROCESS)
+    freq, spec, m2, m4 = ses_amplitude(
+        x, fs, band=(lo, hi), preprocess_method=preprocess_method, shaft_hz=shaft_hz, window=window
+    )
+    return ses_result(
+        freq,
+        spec,
+        fs=fs,
+        band=(lo, hi),
+        preprocess_method=preprocess_method,
+        kurtosis=float(m4 / m2**2) if m2 > 0 else float("nan"),
+        shaft_hz=shaft_hz,
+        fmin=fmin,
+        fmax=fmax,
+        n_peaks=n_peaks,
+        bearing=bearing,
+        harmonics=harmonics,
+        slip=slip,
+    )
+
+
+def ses_amplitude(
+    x: np.ndarray,
+    fs: float,
+    *,
+    band: tuple[float, float],
+    preprocess_method: str = "none",
+    shaft_hz: float | None = None,
+    window: str = "hann",
+) -> tuple[np.ndarray, np.ndarray, float, float]:
+    """The SES of one signal (or one segment), before any peak search: the core of the chain.
+
+    Pre-processing, band-pass analytic signal, squared envelope minus its mean, windowed DFT
+    scaled as in the module docstring. Used by :func:`squared_envelope_spectrum` and, per segment,
+    by :mod:`gearmon.diagnostics.averaging`. Parameters are those of
+    :func:`squared_envelope_spectrum` (``band`` required, already checked).
+
+    Returns
+    -------
+    frequency : ndarray [Hz], shape (n // 2 + 1,)
+    amplitude : ndarray [unit^2], same shape
+    m2, m4 : float
+        Second and fourth moments (means of xb^2 and xb^4) of the real band signal xb
+        [unit^2, unit^4], from which the kurtosis m4 / m2^2 follows (also when pooled).
+
+    References
+    ----------
+    Randall, R. B. & Antoni, J. (2011). MSSP 25(2), 485-520. doi:10.1016/j.ymssp.2010.07.017
+    """
+    a = _as_signal(x)
     y = preprocess(a, fs, method=preprocess_method, shaft_hz=shaft_hz)
-    xa = analytic_band(y, fs, band=(lo, hi))
+    xa = analytic_band(y, fs, band=band)
     xb = xa.real
-    m2 = np.mean(xb**2)
-    kurt = float(np.mean(xb**4) / m2**2) if m2 > 0 else float("nan")
+    m2, m4 = float(np.mean(xb**2)), float(np.mean(xb**4))
     e2 = np.abs(xa) ** 2
     e2 = e2 - e2.mean()
     n = a.size
     w = signal.get_window(window, n, fftbins=True) if window == "hann" else np.ones(n)
     spec = np.abs(np.fft.rfft(e2 * w)) * 2.0 / np.sum(w)
-    freq = np.fft.rfftfreq(n, 1.0 / fs)
+    return np.fft.rfftfreq(n, 1.0 / fs), spec, m2, m4
+
+
+def ses_result(
+    freq: np.ndarray,
+    spec: np.ndarray,
+    *,
+    fs: float,
+    band: tuple[float, float],
+    preprocess_method: str,
+    kurtosis: float,
+    shaft_hz: float | None = None,
+    fmin: float | None = None,
+    fmax: float | None = None,
+    n_peaks: int = 10,
+    bearing: BearingFrequencies | None = None,
+    harmonics: int = 3,
+    slip: float = 0.02,
+) -> EnvelopeResult:
+    """An :class:`EnvelopeResult` from a full SES (``freq``, ``spec`` of :func:`ses_amplitude`).
+
+    Cuts the arrays at ``fmax``, lists the peaks and, with a bearing, the fault lines; the
+    parameters are those of :func:`squared_envelope_spectrum`.
+    """
+    lo, hi = band
     df = freq[1]
     f_hi = min(hi - lo, fs / 2.0) if fmax is None else check_positive("fmax [Hz]", fmax)
     f_lo = 5 * df if fmin is None else float(fmin)
@@ -380,7 +453,7 @@ def squared_envelope_spectrum(
         amplitude=spec,
         peaks=peaks,
         fault_lines=lines,
-        kurtosis=kurt,
+        kurtosis=kurtosis,
     )
 
 
