@@ -13,6 +13,14 @@ guarded kurtogram band of the AR residual, two CPW bands) with two required to a
 scenario files: ``elements``, ``element_diameter_mm``, ``pitch_diameter_mm`` required,
 ``contact_angle_deg`` (default 0); ``gear``, ``clearance_um`` and ``[bearing.defect]`` are accepted
 and ignored; other tables in the file are ignored.
+
+Memory: by default the whole signal is read into memory. With ``--window-s S`` the file is
+streamed and the SES is averaged over S-second segments overlapping by ``--overlap`` (0.5): the
+averaged SES (root mean square of the segments' SES, same scaling, resolution 1 / S), in memory
+bounded by the segment whatever the file size. In that mode ``--preprocess`` is applied to each
+segment on its own, and the steps that need a contiguous record, ``--band auto`` (kurtogram) and
+the ``--bearing`` diagnosis, run on the leading ``--excerpt-s`` seconds (10) of the file; the
+fault lines are read from the averaged SES.
 """
 
 from __future__ import annotations
@@ -39,7 +47,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         "--band",
         nargs="+",
         metavar="BAND",
-        help="pass band: LO HI [Hz], or auto for the guarded fast kurtogram",
+        help="pass band: LO HI [Hz], or auto for the guarded fast kurtogram (with --window-s: "
+        "of the leading --excerpt-s seconds)",
     )
     p.add_argument(
         "--preprocess",
@@ -47,11 +56,28 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         default="none",
         help="discrete-component removal before the band-pass: cepstral pre-whitening (cpw), "
         "linear-prediction residual (ar) or time-synchronous-average residual of the --rpm shaft "
-        "(tsa); default none",
+        "(tsa); default none; with --window-s applied to each segment",
     )
     p.add_argument("--bearing", help="TOML file with a [bearing] table")
     p.add_argument("--rpm", type=float, help="inner-race shaft speed [rev/min] (with --bearing)")
     p.add_argument("--peaks", type=int, default=10, help="number of envelope lines listed")
+    p.add_argument(
+        "--window-s",
+        type=float,
+        metavar="S",
+        help="average the SES over S-second segments, streaming the file in bounded memory; "
+        "default one SES of the whole signal, read into memory",
+    )
+    p.add_argument(
+        "--overlap", type=float, metavar="F", help="segment overlap in [0, 1) with --window-s (0.5)"
+    )
+    p.add_argument(
+        "--excerpt-s",
+        type=float,
+        metavar="S",
+        help="with --window-s: leading seconds of the file used for --band auto and the "
+        "--bearing diagnosis (10)",
+    )
     p.add_argument("--plot", help="write the envelope spectrum figure (PNG, SVG)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--overwrite", action="store_true", help="replace an existing --plot file")
@@ -120,6 +146,20 @@ def _finite(v: float) -> float | None:
     return float(v) if math.isfinite(v) else None
 
 
+def _stream_ses(stream, window_s: float, overlap: float, opts: dict):
+    """The averaged SES of the stream; a window longer than the file names --window-s."""
+    from gearmon.diagnostics.averaging import WindowTooLong, stream_envelope_spectrum
+    from gearmon.errors import ParameterError
+
+    try:
+        return stream_envelope_spectrum(stream, window_s=window_s, overlap=overlap, **opts)
+    except WindowTooLong as exc:
+        raise ParameterError(
+            f"--window-s must be in (0, {exc.length_s:.6g}] s (the length of {stream.source}), "
+            f"got {window_s:g}"
+        ) from None
+
+
 def run(args: argparse.Namespace) -> int:
     from gearmon.core.files import check_writable
     from gearmon.core.units import rpm_to_hz
@@ -150,8 +190,34 @@ def run(args: argparse.Namespace) -> int:
     tcol = args.time_column
     if tcol is not None and tcol.isdigit():
         tcol = int(tcol)
-    sig = read_signal(args.signal, fs=args.fs, column=column, time_column=tcol)
-    x, fs = sig.x, sig.fs
+    averaging = None
+    if args.window_s is None:
+        for opt, val in (("--overlap", args.overlap), ("--excerpt-s", args.excerpt_s)):
+            if val is not None:
+                raise ParameterError(f"{opt} needs --window-s (segment averaging)")
+        sig = read_signal(args.signal, fs=args.fs, column=column, time_column=tcol)
+    else:
+        from gearmon.commands.spectrum import check_averaging
+        from gearmon.diagnostics.averaging import leading_excerpt
+        from gearmon.diagnostics.io import check_band, open_signal
+
+        overlap = check_averaging(args.window_s, args.overlap)
+        excerpt_s = check_positive(
+            "--excerpt-s [s]", 10.0 if args.excerpt_s is None else args.excerpt_s
+        )
+        stream = open_signal(args.signal, fs=args.fs, column=column, time_column=tcol)
+        if isinstance(band, tuple):
+            check_band(band, stream.fs)
+        averaging = {"window_s": args.window_s, "overlap": overlap}
+        if band == "auto" or bearing is not None:
+            sig = leading_excerpt(
+                args.signal, duration_s=excerpt_s, fs=args.fs, column=column, time_column=tcol
+            )
+            averaging["excerpt_s"] = sig.duration_s
+        else:
+            sig = None
+    fs = sig.fs if sig is not None else stream.fs
+    x = sig.x if sig is not None else None
     selection = None
     if band == "auto":
         y = preprocess(x, fs, method=args.preprocess, shaft_hz=shaft_hz)
@@ -170,21 +236,29 @@ def run(args: argparse.Namespace) -> int:
     fmax = None
     if bearing is not None:
         fmax = min(fs / 2, 3.5 * max(bearing.bpfi, 2 * bearing.bsf, bearing.bpfo) * shaft_hz)
-    res = squared_envelope_spectrum(
-        x,
-        fs,
-        band=band,
-        preprocess_method=args.preprocess,
-        shaft_hz=shaft_hz,
-        bearing=bearing,
-        fmax=fmax,
-        n_peaks=args.peaks,
-    )
+    ses_opts = {
+        "band": band,
+        "preprocess_method": args.preprocess,
+        "shaft_hz": shaft_hz,
+        "bearing": bearing,
+        "fmax": fmax,
+        "n_peaks": args.peaks,
+    }
+    if averaging is None:
+        res = squared_envelope_spectrum(x, fs, **ses_opts)
+        source, name, n_total = sig.source, sig.name, sig.n
+    else:
+        avg = _stream_ses(stream, args.window_s, overlap, ses_opts)
+        res = avg.ses
+        source, name, n_total = stream.source, stream.name, avg.n_total
+        averaging.update(
+            nperseg=avg.nperseg, hop=avg.hop, segments=avg.n_segments, preprocess_scope="segment"
+        )
     out: dict = {
-        "source": sig.source,
-        "column": sig.name,
+        "source": source,
+        "column": name,
         "fs": fs,
-        "samples": int(x.size),
+        "samples": n_total,
         "preprocess": args.preprocess,
         "band_hz": list(res.band_hz),
         "resolution_hz": res.resolution_hz,
@@ -193,6 +267,8 @@ def run(args: argparse.Namespace) -> int:
     }
     if selection:
         out["band_selection"] = selection
+    if averaging is not None:
+        out["averaging"] = averaging
     diag = None
     if bearing is not None:
         from gearmon.diagnostics.bearing_diagnosis import diagnose_bearing
@@ -233,6 +309,16 @@ def run(args: argparse.Namespace) -> int:
     print(
         f"band {lo:.6g}-{hi:.6g} Hz, preprocess {args.preprocess}, resolution {res.resolution_hz:.4g} Hz"
     )
+    if averaging is not None:
+        print(
+            f"averaged over {averaging['segments']} segments of {averaging['nperseg']} samples "
+            f"(overlap {overlap:g}) of {n_total} samples"
+            + (
+                f"; band selection and diagnosis on the first {averaging['excerpt_s']:g} s"
+                if "excerpt_s" in averaging
+                else ""
+            )
+        )
     print("envelope lines (largest first):")
     for p in res.peaks:
         print(f"  {p.frequency_hz:10.3f} Hz  {p.amplitude:.4g}")

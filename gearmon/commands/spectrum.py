@@ -5,9 +5,18 @@ its largest interpolated peaks and, with --rpm (input/pinion shaft speed) and --
 the mesh harmonics k fm and sidebands k fm +- n f of both shafts (and of any --modulation
 frequency), with SER, sideband index and sideband level factor. --plot writes a PNG or SVG.
 
+Memory: by default the whole signal is read into memory and analysed in one piece. With
+--window-s S the file is streamed and the spectrum is Welch's average (root mean square of the
+amplitude-correct spectra of S-second segments overlapping by --overlap, default 0.5; same
+window and scaling, so a steady sine still reads its amplitude), in memory bounded by the
+segment whatever the file size; the resolution is then 1 / S and --resolution, the peaks and the
+sidebands apply to the averaged spectrum (the sideband level factor uses the mean segment
+variance).
+
 Examples:
   gearmon spectrum signal.csv --fs 20000 --rpm 1500 --teeth 36 90 --modulation 10 --json
   gearmon spectrum signal.csv --fs 20000 --rpm 1500 --teeth 36 90 --plot spectrum.png
+  gearmon spectrum long.csv --fs 20000 --window-s 1 --overlap 0.5 --json
 """
 
 from __future__ import annotations
@@ -42,12 +51,58 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="hann, hamming, blackman, blackmanharris, flattop or boxcar (hann)",
     )
     p.add_argument("--resolution", type=float, metavar="HZ", help="required resolution [Hz]")
+    p.add_argument(
+        "--window-s",
+        type=float,
+        metavar="S",
+        help="average the spectra of S-second segments (Welch), streaming the file in bounded "
+        "memory; default one spectrum of the whole signal, read into memory",
+    )
+    p.add_argument(
+        "--overlap",
+        type=float,
+        metavar="F",
+        help="segment overlap in [0, 1) with --window-s (0.5)",
+    )
     p.add_argument("--band", type=float, nargs=2, metavar=("LO", "HI"), help="peak band [Hz]")
     p.add_argument("--peaks", type=int, default=10, help="number of peaks listed (10)")
     p.add_argument("--plot", metavar="OUT.png", help="write the figure (PNG or SVG)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("-o", "--output", metavar="OUT.csv", help="write the spectrum as CSV")
     p.add_argument("--overwrite", action="store_true", help="replace existing output files")
+
+
+def check_averaging(window_s: float, overlap: float | None) -> float:
+    """Validate --window-s and --overlap (default 0.5); return the overlap."""
+    from gearmon.errors import check_positive, check_range
+
+    check_positive("--window-s [s]", window_s)
+    return check_range(
+        "--overlap", 0.5 if overlap is None else overlap, 0.0, 1.0, high_inclusive=False
+    )
+
+
+def _averaged(args: argparse.Namespace):
+    """(AveragedSpectrum, source, column name) of the streamed file with the command's options."""
+    from gearmon.diagnostics.averaging import WindowTooLong, stream_spectrum
+    from gearmon.diagnostics.io import check_duration, open_signal
+    from gearmon.errors import ParameterError, check_positive
+
+    overlap = check_averaging(args.window_s, args.overlap)
+    if args.resolution is not None:
+        res = check_positive("resolution [Hz]", args.resolution)
+        check_duration(args.window_s, 1.0 / res, what=f"the requested resolution of {res:g} Hz")
+    stream = open_signal(args.signal, fs=args.fs, column=args.column, time_column=args.time_column)
+    try:
+        avg = stream_spectrum(
+            stream, window_s=args.window_s, overlap=overlap, window=args.window_function
+        )
+    except WindowTooLong as exc:
+        raise ParameterError(
+            f"--window-s must be in (0, {exc.length_s:.6g}] s (the length of {stream.source}), "
+            f"got {args.window_s:g}"
+        ) from None
+    return avg, stream.source, stream.name
 
 
 def run(args: argparse.Namespace) -> int:
@@ -61,34 +116,53 @@ def run(args: argparse.Namespace) -> int:
     for out in (args.plot, args.output):
         if out:
             check_writable(out, overwrite=args.overwrite)
-    sig = read_signal(args.signal, fs=args.fs, column=args.column, time_column=args.time_column)
-    band = None if args.band is None else check_band(args.band, sig.fs, name="--band")
-    spec = amplitude_spectrum(
-        sig.x, sig.fs, window=args.window_function, resolution_hz=args.resolution
-    )
+    if args.window_s is None:
+        if args.overlap is not None:
+            raise ParameterError("--overlap needs --window-s (segment averaging)")
+        sig = read_signal(args.signal, fs=args.fs, column=args.column, time_column=args.time_column)
+        fs, n_total, source, name = sig.fs, sig.n, sig.source, sig.name
+        spec = amplitude_spectrum(
+            sig.x, fs, window=args.window_function, resolution_hz=args.resolution
+        )
+        averaged = None
+    else:
+        averaged, source, name = _averaged(args)
+        spec = averaged.spectrum
+        fs, n_total = averaged.fs, averaged.n_total
+    band = None if args.band is None else check_band(args.band, fs, name="--band")
     peaks = find_peaks(spec, count=args.peaks, band=band)
     result: dict = {
-        "fs_hz": sig.fs,
-        "n_samples": sig.n,
+        "fs_hz": fs,
+        "n_samples": n_total,
         "resolution_hz": spec.resolution_hz,
         "window": spec.window,
         "peaks": peaks.to_list(),
     }
+    if averaged is not None:
+        result["averaging"] = {
+            "window_s": args.window_s,
+            "overlap": averaged.overlap,
+            "nperseg": averaged.nperseg,
+            "hop": averaged.hop,
+            "segments": averaged.n_segments,
+            "detrend": averaged.detrend,
+        }
     analysis = None
     if args.rpm is not None:
-        from gearmon.diagnostics.sidebands import sideband_analysis
+        from gearmon.diagnostics.sidebands import sideband_analysis, sideband_lines
 
-        analysis = sideband_analysis(
-            sig.x,
-            sig.fs,
-            shaft_hz=check_positive("--rpm", args.rpm) / 60.0,
-            teeth=tuple(args.teeth),
-            harmonics=args.harmonics,
-            sidebands=args.sidebands,
-            modulations=tuple(args.modulation),
-            tolerance_hz=args.tolerance,
-            window=args.window_function,
-        )
+        opts = {
+            "shaft_hz": check_positive("--rpm", args.rpm) / 60.0,
+            "teeth": tuple(args.teeth),
+            "harmonics": args.harmonics,
+            "sidebands": args.sidebands,
+            "modulations": tuple(args.modulation),
+            "tolerance_hz": args.tolerance,
+        }
+        if averaged is None:
+            analysis = sideband_analysis(sig.x, fs, window=args.window_function, **opts)
+        else:
+            analysis = sideband_lines(spec, std=averaged.std, **opts)
         d = analysis.as_dict()
         lines = d.pop("lines")
         d["harmonics"] = [ln for ln in lines if ln["source"] == "mesh"]
@@ -108,13 +182,18 @@ def run(args: argparse.Namespace) -> int:
             analysis=analysis,
             peaks=peaks,
             band=band,
-            title=f"{sig.source}: {sig.name}",
+            title=f"{source}: {name}",
             overwrite=args.overwrite,
         )
     if args.json:
         print(json.dumps(json_safe(result)))
         return 0
-    print(f"{sig.source}: {sig.n} samples at {sig.fs:g} Hz, resolution {spec.resolution_hz:.4g} Hz")
+    print(f"{source}: {n_total} samples at {fs:g} Hz, resolution {spec.resolution_hz:.4g} Hz")
+    if averaged is not None:
+        print(
+            f"averaged over {averaged.n_segments} segments of {averaged.nperseg} samples "
+            f"(overlap {averaged.overlap:g})"
+        )
     print("peaks (largest first):")
     for pk in result["peaks"]:
         print(f"  {pk['frequency_hz']:12.4f} Hz  {pk['amplitude']:.6g}")

@@ -124,6 +124,8 @@ class AveragedSpectrum:
         One-sided power spectral density [unit^2/Hz] (``scipy.signal.welch`` density scaling).
     n_segments : int
         Segments averaged.
+    overlap : float
+        Requested overlap fraction (the hop is nperseg - round(overlap nperseg)).
     hop : int
         Samples between segment starts.
     detrend : str
@@ -138,6 +140,7 @@ class AveragedSpectrum:
     spectrum: Spectrum
     psd: np.ndarray
     n_segments: int
+    overlap: float
     hop: int
     detrend: str
     n_total: int
@@ -185,6 +188,8 @@ class AveragedEnvelope:
         Segments averaged.
     nperseg : int
         Samples per segment.
+    overlap : float
+        Requested overlap fraction.
     hop : int
         Samples between segment starts.
     n_total : int
@@ -194,6 +199,7 @@ class AveragedEnvelope:
     ses: EnvelopeResult
     n_segments: int
     nperseg: int
+    overlap: float
     hop: int
     n_total: int
 
@@ -298,7 +304,7 @@ class _SpectrumSum:
         self.count += frames.shape[0]
         self.last = s
 
-    def result(self, hop: int, n_total: int) -> AveragedSpectrum:
+    def result(self, overlap: float, hop: int, n_total: int) -> AveragedSpectrum:
         assert self.last is not None and self.sum_sq is not None
         s = self.last
         amp = np.sqrt(self.sum_sq / self.count)
@@ -310,7 +316,7 @@ class _SpectrumSum:
             psd[-1] *= 2.0
         spec = Spectrum(s.frequency, amp, s.window, s.fs, s.n_samples, s.nfft, w)
         std = math.sqrt(self.var_sum / self.count)
-        return AveragedSpectrum(spec, psd, self.count, hop, self.detrend, n_total, std)
+        return AveragedSpectrum(spec, psd, self.count, overlap, hop, self.detrend, n_total, std)
 
 
 def averaged_spectrum(
@@ -359,7 +365,7 @@ def averaged_spectrum(
     acc = _SpectrumSum(fs, window, detrend)
     for b in batches:
         acc.add(b)
-    return acc.result(hop, total)
+    return acc.result(float(overlap), hop, total)
 
 
 def stream_spectrum(
@@ -405,7 +411,7 @@ def stream_spectrum(
             acc = _SpectrumSum(stream.fs, window, detrend)
         acc.add(b)
     assert acc is not None  # stream_windows raises when no segment fits
-    return acc.result(info["hop"], info["total"])
+    return acc.result(float(overlap), info["hop"], info["total"])
 
 
 # ------------------------------------------------------------------------------ averaged SES
@@ -449,7 +455,9 @@ class _SesSum:
         self.sum_sq = sq if self.sum_sq is None else self.sum_sq + sq
         self.count += frames.shape[0]
 
-    def result(self, nperseg: int, hop: int, n_total: int, **finish) -> AveragedEnvelope:
+    def result(
+        self, nperseg: int, overlap: float, hop: int, n_total: int, **finish
+    ) -> AveragedEnvelope:
         assert self.sum_sq is not None and self.freq is not None
         m2, m4 = self.m2 / self.count, self.m4 / self.count
         ses = ses_result(
@@ -462,7 +470,7 @@ class _SesSum:
             shaft_hz=self.opts.shaft_hz,
             **finish,
         )
-        return AveragedEnvelope(ses, self.count, nperseg, hop, n_total)
+        return AveragedEnvelope(ses, self.count, nperseg, overlap, hop, n_total)
 
 
 def _ses_options(fs, band, preprocess_method, shaft_hz, window) -> _SesOptions:
@@ -536,6 +544,7 @@ def averaged_envelope_spectrum(
         acc.add(b)
     return acc.result(
         int(nperseg),
+        float(overlap),
         hop,
         total,
         fmin=fmin,
@@ -602,6 +611,7 @@ def stream_envelope_spectrum(
     assert acc is not None  # stream_windows raises when no segment fits
     return acc.result(
         info["n"],
+        float(overlap),
         info["hop"],
         info["total"],
         fmin=fmin,
