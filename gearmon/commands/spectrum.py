@@ -171,7 +171,8 @@ def run(args: argparse.Namespace) -> int:
     if args.output:
         with atomic_write(args.output, newline="", overwrite=args.overwrite) as fh:
             fh.write("frequency_hz,amplitude\n")
-            for f, a in zip(spec.frequency, spec.amplitude, strict=True):
+            # Python floats: repr round-trips (a numpy 2 scalar's repr is "np.float64(...)")
+            for f, a in zip(spec.frequency.tolist(), spec.amplitude.tolist(), strict=True):
                 fh.write(f"{f!r},{a!r}\n")
     if args.plot:
         from gearmon.diagnostics.plots import plot_spectrum
