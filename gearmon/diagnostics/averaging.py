@@ -90,8 +90,8 @@ __all__ = [
     "stream_spectrum",
 ]
 
-#: segments are transformed in batches of max(1, BATCH_SAMPLES // nperseg) segments (8 MB)
-BATCH_SAMPLES = 1 << 20
+#: segments are transformed in batches of max(1, BATCH_SAMPLES // nperseg) segments (2 MB)
+BATCH_SAMPLES = 1 << 18
 #: detrending of each segment before windowing
 DETRENDS = ("none", "constant")
 
