@@ -32,7 +32,7 @@ Averaged squared envelope spectrum
 Each segment goes through :func:`gearmon.diagnostics.envelope.ses_amplitude` (optional
 pre-processing of that segment, ideal band-pass analytic signal, squared envelope minus its
 mean, Hann-windowed amplitude-correct DFT); the SES amplitudes are averaged in power (root mean
-square) as above: the averaged SES of Randall & Antoni (2011, section 3.3), with the scaling of
+square) as above: the averaged SES of Randall & Antoni (2011), with the scaling of
 :mod:`gearmon.diagnostics.envelope`, so a steady squared-envelope line reads its amplitude. Its
 resolution is fs / nperseg. The kurtosis reported is pooled over the segments (mean of xb^4 over
 the square of the mean of xb^2). Pre-processing (``cpw``, ``ar``, ``tsa``) is applied to each
@@ -521,8 +521,7 @@ def averaged_envelope_spectrum(
 
     References
     ----------
-    Randall, R. B. & Antoni, J. (2011). MSSP 25(2), 485-520, section 3.3.
-    doi:10.1016/j.ymssp.2010.07.017
+    Randall, R. B. & Antoni, J. (2011). MSSP 25(2), 485-520. doi:10.1016/j.ymssp.2010.07.017
     Welch (1967), IEEE Trans. Audio Electroacoust. 15(2), 70-73. doi:10.1109/TAU.1967.1161901
 
     Examples
@@ -598,8 +597,7 @@ def stream_envelope_spectrum(
 
     References
     ----------
-    Randall, R. B. & Antoni, J. (2011). MSSP 25(2), 485-520, section 3.3.
-    doi:10.1016/j.ymssp.2010.07.017
+    Randall, R. B. & Antoni, J. (2011). MSSP 25(2), 485-520. doi:10.1016/j.ymssp.2010.07.017
     """
     batches, info = _stream_batches(stream, window_s, overlap)
     acc: _SesSum | None = None
