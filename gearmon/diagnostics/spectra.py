@@ -373,8 +373,9 @@ class Peaks:
 def _window_response(w: np.ndarray, delta: np.ndarray, nfft: float) -> np.ndarray:
     """|W(delta)| / W(0) of window ``w`` at fractional-bin offsets ``delta`` (bins of nfft)."""
     n = np.arange(w.size)
-    phase = np.exp(-2j * np.pi * np.outer(delta, n) / nfft)
-    return np.abs(phase @ w) / w.sum()
+    # one offset at a time: memory of one window, not len(delta) x window (GBs for long records)
+    resp = [abs(np.dot(np.exp(-2j * np.pi * d * n / nfft), w)) for d in np.ravel(delta)]
+    return np.asarray(resp, dtype=np.float64).reshape(np.shape(delta)) / w.sum()
 
 
 def _interpolate(spec: Spectrum, k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
