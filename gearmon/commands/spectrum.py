@@ -85,7 +85,7 @@ def check_averaging(window_s: float, overlap: float | None) -> float:
 def _averaged(args: argparse.Namespace):
     """(AveragedSpectrum, source, column name) of the streamed file with the command's options."""
     from gearmon.diagnostics.averaging import WindowTooLong, stream_spectrum
-    from gearmon.diagnostics.io import check_duration, open_signal
+    from gearmon.diagnostics.io import check_band, check_duration, open_signal
     from gearmon.errors import ParameterError, check_positive
 
     overlap = check_averaging(args.window_s, args.overlap)
@@ -93,6 +93,8 @@ def _averaged(args: argparse.Namespace):
         res = check_positive("resolution [Hz]", args.resolution)
         check_duration(args.window_s, 1.0 / res, what=f"the requested resolution of {res:g} Hz")
     stream = open_signal(args.signal, fs=args.fs, column=args.column, time_column=args.time_column)
+    if args.band is not None:  # fail before streaming the file
+        check_band(args.band, stream.fs, name="--band")
     try:
         avg = stream_spectrum(
             stream, window_s=args.window_s, overlap=overlap, window=args.window_function

@@ -139,6 +139,10 @@ def test_envelope_window_s_auto_band_and_diagnosis_on_excerpt(files, capsys):
         (["--window-s", "1", "--overlap", "1"], "--overlap must be in [0, 1), got 1"),
         (["--window-s", "1", "--overlap", "-0.1"], "--overlap must be in [0, 1), got -0.1"),
         (["--overlap", "0.5"], "--overlap needs --window-s (segment averaging)"),
+        (
+            ["--window-s", "1", "--band", "10", "20000"],
+            "band high edge must be at most the Nyquist",
+        ),
     ],
 )
 def test_bad_averaging_arguments(files, capsys, command, extra, message):
