@@ -64,6 +64,20 @@ def test_agrees_with_scipy_welch(window, detrend, scipy_detrend, nperseg, overla
     assert r.hop == hop and r.n_total == x.size
 
 
+@pytest.mark.parametrize("window", ["boxcar", "hann"])
+def test_parseval(window):
+    # sum(psd) df = mean over segments of sum(w^2 x^2) / sum(w^2); with a boxcar and no overlap
+    # that is the mean square of the samples covered
+    x = _noise(10_500, seed=6)
+    r = averaged_spectrum(x, FS, nperseg=1000, overlap=0.0, window=window)
+    w = scipy.signal.get_window(window, 1000)
+    segs = x[:10_000].reshape(10, 1000)
+    expected = np.mean(np.sum(w**2 * segs**2, axis=1)) / np.sum(w**2)
+    assert_allclose(np.sum(r.psd) * FS / 1000, expected, rtol=1e-12)
+    if window == "boxcar":
+        assert_allclose(expected, np.mean(x[:10_000] ** 2), rtol=1e-12)
+
+
 def test_one_segment_is_the_single_shot_spectrum():
     x = _noise(4000)
     r = averaged_spectrum(x, FS, nperseg=x.size, window="blackmanharris")
