@@ -148,7 +148,8 @@ def _finite(v: float) -> float | None:
 
 def _stream_ses(stream, window_s: float, overlap: float, opts: dict):
     """The averaged SES of the stream; a window longer than the file names --window-s."""
-    from gearmon.diagnostics.averaging import WindowTooLong, stream_envelope_spectrum
+    from gearmon.diagnostics.averaged_envelope import stream_envelope_spectrum
+    from gearmon.diagnostics.averaging import WindowTooLong
     from gearmon.errors import ParameterError
 
     try:

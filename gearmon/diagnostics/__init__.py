@@ -5,7 +5,8 @@ Submodules (each imported only when first used, so ``import gearmon.diagnostics`
 - :mod:`~gearmon.diagnostics.io`: reading CSV / ``.npy`` / Parquet signals, whole or in windows.
 - :mod:`~gearmon.diagnostics.indicators`: time-domain indicators (RMS, kurtosis, crest factor...).
 - :mod:`~gearmon.diagnostics.spectra`: amplitude spectrum, PSD, spectrogram, zoom, peaks.
-- :mod:`~gearmon.diagnostics.averaging`: segment-averaged (Welch) spectrum and SES, streamed.
+- :mod:`~gearmon.diagnostics.averaging`, :mod:`~gearmon.diagnostics.averaged_envelope`:
+  segment-averaged (Welch) spectrum and SES, in memory or streamed in bounded memory.
 - :mod:`~gearmon.diagnostics.sidebands`: mesh harmonics and shaft sidebands, SER, SI, SLF.
 - :mod:`~gearmon.diagnostics.tsa`: time-synchronous averaging; regular, residual, difference.
 - :mod:`~gearmon.diagnostics.gear_metrics`: FM0, FM4, NA4, NB4, M6A, M8A, energy ratio.
@@ -51,8 +52,8 @@ _EXPORTS: dict[str, str] = {
     # averaging
     "averaged_spectrum": "averaging",
     "stream_spectrum": "averaging",
-    "averaged_envelope_spectrum": "averaging",
-    "stream_envelope_spectrum": "averaging",
+    "averaged_envelope_spectrum": "averaged_envelope",
+    "stream_envelope_spectrum": "averaged_envelope",
     # sidebands
     "sideband_analysis": "sidebands",
     "SidebandAnalysis": "sidebands",

@@ -1,4 +1,4 @@
-"""Segment-averaged spectra in bounded memory: Welch amplitude spectrum and averaged SES.
+"""Segment-averaged spectra in bounded memory: segmenting, the Welch amplitude spectrum and PSD.
 
 A long record is cut into segments of ``nperseg`` samples starting every ``hop`` samples (hop =
 nperseg - round(overlap nperseg), as :func:`gearmon.diagnostics.io.window_samples`); only whole
@@ -27,16 +27,8 @@ one-sided PSD [unit^2/Hz] is returned too; it equals ``welch(..., scaling="densi
 Detrending: ``detrend="none"`` (default, as the single-shot spectrum, whose 0 Hz bin reads the
 mean) or ``"constant"`` (each segment's mean removed before windowing, scipy's default).
 
-Averaged squared envelope spectrum
-----------------------------------
-Each segment goes through :func:`gearmon.diagnostics.envelope.ses_amplitude` (optional
-pre-processing of that segment, ideal band-pass analytic signal, squared envelope minus its
-mean, Hann-windowed amplitude-correct DFT); the SES amplitudes are averaged in power (root mean
-square) as above: the averaged SES of Randall & Antoni (2011), with the scaling of
-:mod:`gearmon.diagnostics.envelope`, so a steady squared-envelope line reads its amplitude. Its
-resolution is fs / nperseg. The kurtosis reported is pooled over the segments (mean of xb^4 over
-the square of the mean of xb^2). Pre-processing (``cpw``, ``ar``, ``tsa``) is applied to each
-segment on its own (``tsa`` then needs a segment of at least one revolution).
+The averaged squared envelope spectrum, built on the same segmenting, is in
+:mod:`gearmon.diagnostics.averaged_envelope`.
 
 References
 ----------
@@ -45,8 +37,6 @@ method based on time averaging over short, modified periodograms. IEEE Trans. Au
 Electroacoust. 15(2), 70-73. doi:10.1109/TAU.1967.1161901
 Heinzel, G., Rudiger, A. & Schilling, R. (2002). Spectrum and spectral density estimation by the
 DFT, including a comprehensive list of window functions. Max-Planck-Institut report.
-Randall, R. B. & Antoni, J. (2011). Rolling element bearing diagnostics - a tutorial. Mechanical
-Systems and Signal Processing 25(2), 485-520. doi:10.1016/j.ymssp.2010.07.017
 """
 
 from __future__ import annotations
@@ -57,17 +47,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from gearmon.core.kinematics import BearingFrequencies
-from gearmon.diagnostics.envelope import EnvelopeResult, ses_amplitude, ses_result
 from gearmon.diagnostics.io import (
     Signal,
     SignalStream,
-    check_band,
     open_signal,
     stream_windows,
     window_samples,
 )
-from gearmon.diagnostics.prewhitening import PREPROCESS
 from gearmon.diagnostics.spectra import Spectrum, amplitude_spectrum
 from gearmon.errors import (
     ParameterError,
@@ -80,13 +66,10 @@ from gearmon.errors import (
 __all__ = [
     "BATCH_SAMPLES",
     "DETRENDS",
-    "AveragedEnvelope",
     "AveragedSpectrum",
     "WindowTooLong",
-    "averaged_envelope_spectrum",
     "averaged_spectrum",
     "leading_excerpt",
-    "stream_envelope_spectrum",
     "stream_spectrum",
 ]
 
@@ -173,35 +156,6 @@ class AveragedSpectrum:
         return pd.DataFrame(
             {"frequency_hz": self.frequency, "amplitude": self.amplitude, "psd": self.psd}
         )
-
-
-@dataclass(frozen=True)
-class AveragedEnvelope:
-    """Segment-averaged squared envelope spectrum.
-
-    Attributes
-    ----------
-    ses : EnvelopeResult
-        The averaged SES (RMS over segments), its peaks and fault lines; ``ses.kurtosis`` is
-        pooled over the segments.
-    n_segments : int
-        Segments averaged.
-    nperseg : int
-        Samples per segment.
-    overlap : float
-        Requested overlap fraction.
-    hop : int
-        Samples between segment starts.
-    n_total : int
-        Samples of the signal.
-    """
-
-    ses: EnvelopeResult
-    n_segments: int
-    nperseg: int
-    overlap: float
-    hop: int
-    n_total: int
 
 
 # -------------------------------------------------------------------------------- segmenting
@@ -412,213 +366,6 @@ def stream_spectrum(
         acc.add(b)
     assert acc is not None  # stream_windows raises when no segment fits
     return acc.result(float(overlap), info["hop"], info["total"])
-
-
-# ------------------------------------------------------------------------------ averaged SES
-
-
-@dataclass(frozen=True)
-class _SesOptions:
-    band: tuple[float, float]
-    preprocess_method: str
-    shaft_hz: float | None
-    window: str
-
-
-class _SesSum:
-    """Running sums of squared segment SES amplitudes and band-signal moments."""
-
-    def __init__(self, fs: float, opts: _SesOptions) -> None:
-        self.fs = fs
-        self.opts = opts
-        self.sum_sq: np.ndarray | None = None
-        self.freq: np.ndarray | None = None
-        self.m2 = 0.0
-        self.m4 = 0.0
-        self.count = 0
-
-    def add(self, frames: np.ndarray) -> None:
-        sq = None
-        for seg in frames:
-            f, amp, m2, m4 = ses_amplitude(
-                seg,
-                self.fs,
-                band=self.opts.band,
-                preprocess_method=self.opts.preprocess_method,
-                shaft_hz=self.opts.shaft_hz,
-                window=self.opts.window,
-            )
-            sq = amp**2 if sq is None else sq + amp**2
-            self.m2 += m2
-            self.m4 += m4
-            self.freq = f
-        self.sum_sq = sq if self.sum_sq is None else self.sum_sq + sq
-        self.count += frames.shape[0]
-
-    def result(
-        self, nperseg: int, overlap: float, hop: int, n_total: int, **finish
-    ) -> AveragedEnvelope:
-        assert self.sum_sq is not None and self.freq is not None
-        m2, m4 = self.m2 / self.count, self.m4 / self.count
-        ses = ses_result(
-            self.freq,
-            np.sqrt(self.sum_sq / self.count),
-            fs=self.fs,
-            band=self.opts.band,
-            preprocess_method=self.opts.preprocess_method,
-            kurtosis=m4 / m2**2 if m2 > 0 else float("nan"),
-            shaft_hz=self.opts.shaft_hz,
-            **finish,
-        )
-        return AveragedEnvelope(ses, self.count, nperseg, overlap, hop, n_total)
-
-
-def _ses_options(fs, band, preprocess_method, shaft_hz, window) -> _SesOptions:
-    lo, hi = check_band(band, fs) if band is not None else (0.0, fs / 2.0)
-    check_choice("window", window, ("hann", "boxcar"))
-    check_choice("preprocess", preprocess_method, PREPROCESS)
-    if preprocess_method == "tsa" and shaft_hz is None:
-        raise ParameterError("preprocess 'tsa' needs the shaft frequency shaft_hz")
-    return _SesOptions((lo, hi), preprocess_method, shaft_hz, window)
-
-
-def averaged_envelope_spectrum(
-    x: np.ndarray,
-    fs: float,
-    *,
-    nperseg: int,
-    overlap: float = 0.5,
-    band: tuple[float, float] | None = None,
-    preprocess_method: str = "none",
-    shaft_hz: float | None = None,
-    window: str = "hann",
-    fmin: float | None = None,
-    fmax: float | None = None,
-    n_peaks: int = 10,
-    bearing: BearingFrequencies | None = None,
-    harmonics: int = 3,
-    slip: float = 0.02,
-) -> AveragedEnvelope:
-    """Segment-averaged squared envelope spectrum of an in-memory signal.
-
-    Parameters
-    ----------
-    x : ndarray, shape (n,)
-        Signal [any unit].
-    fs : float
-        Sampling rate [Hz].
-    nperseg : int
-        Samples per segment (at least 16, at most n); the SES resolution is fs / nperseg.
-    overlap : float
-        Fraction of a segment shared with the next, in [0, 1).
-    band, preprocess_method, shaft_hz, window, fmin, fmax, n_peaks, bearing, harmonics, slip
-        As in :func:`gearmon.diagnostics.envelope.squared_envelope_spectrum`; the pre-processing
-        is applied to each segment.
-
-    Returns
-    -------
-    AveragedEnvelope
-
-    References
-    ----------
-    Randall, R. B. & Antoni, J. (2011). MSSP 25(2), 485-520. doi:10.1016/j.ymssp.2010.07.017
-    Welch (1967), IEEE Trans. Audio Electroacoust. 15(2), 70-73. doi:10.1109/TAU.1967.1161901
-
-    Examples
-    --------
-    A 3 kHz carrier modulated at 40 Hz (m = 0.5, A = 1) reads 2 m A^2 = 1 at 40 Hz:
-
-    >>> fs = 20_000.0
-    >>> t = np.arange(100_000) / fs
-    >>> x = (1 + 0.5 * np.cos(2 * np.pi * 40 * t)) * np.cos(2 * np.pi * 3000 * t)
-    >>> r = averaged_envelope_spectrum(x, fs, nperseg=20_000, band=(2500, 3500))
-    >>> r.n_segments, round(r.ses.peaks[0].frequency_hz, 3), round(r.ses.peaks[0].amplitude, 6)
-    (9, 40.0, 1.0)
-    """
-    fs = check_positive("fs [Hz]", fs)
-    opts = _ses_options(fs, band, preprocess_method, shaft_hz, window)
-    batches, hop, total = _array_batches(x, fs, nperseg, overlap)
-    acc = _SesSum(fs, opts)
-    for b in batches:
-        acc.add(b)
-    return acc.result(
-        int(nperseg),
-        float(overlap),
-        hop,
-        total,
-        fmin=fmin,
-        fmax=fmax,
-        n_peaks=n_peaks,
-        bearing=bearing,
-        harmonics=harmonics,
-        slip=slip,
-    )
-
-
-def stream_envelope_spectrum(
-    stream: SignalStream,
-    *,
-    window_s: float,
-    overlap: float = 0.5,
-    band: tuple[float, float] | None = None,
-    preprocess_method: str = "none",
-    shaft_hz: float | None = None,
-    window: str = "hann",
-    fmin: float | None = None,
-    fmax: float | None = None,
-    n_peaks: int = 10,
-    bearing: BearingFrequencies | None = None,
-    harmonics: int = 3,
-    slip: float = 0.02,
-) -> AveragedEnvelope:
-    """Segment-averaged SES of an opened signal file, in bounded memory.
-
-    Identical to :func:`averaged_envelope_spectrum` of the whole signal with ``nperseg =
-    round(window_s fs)``, whatever the file's parsing block size. ``band`` is checked against the
-    sampling rate once it is known (after the first block, for a time column).
-
-    Parameters
-    ----------
-    stream : SignalStream
-        From :func:`gearmon.diagnostics.io.open_signal` (read once).
-    window_s : float
-        Segment length [s] (> 0, at most the signal's length).
-    overlap, band, preprocess_method, shaft_hz, window, fmin, fmax, n_peaks, bearing, harmonics, slip
-        As in :func:`averaged_envelope_spectrum`.
-
-    Returns
-    -------
-    AveragedEnvelope
-
-    Raises
-    ------
-    WindowTooLong
-        If the signal is shorter than one segment.
-
-    References
-    ----------
-    Randall, R. B. & Antoni, J. (2011). MSSP 25(2), 485-520. doi:10.1016/j.ymssp.2010.07.017
-    """
-    batches, info = _stream_batches(stream, window_s, overlap)
-    acc: _SesSum | None = None
-    for b in batches:
-        if acc is None:
-            opts = _ses_options(stream.fs, band, preprocess_method, shaft_hz, window)
-            acc = _SesSum(stream.fs, opts)
-        acc.add(b)
-    assert acc is not None  # stream_windows raises when no segment fits
-    return acc.result(
-        info["n"],
-        float(overlap),
-        info["hop"],
-        info["total"],
-        fmin=fmin,
-        fmax=fmax,
-        n_peaks=n_peaks,
-        bearing=bearing,
-        harmonics=harmonics,
-        slip=slip,
-    )
 
 
 # ----------------------------------------------------------------------------------- excerpt

@@ -9,12 +9,14 @@ from numpy.testing import assert_allclose, assert_array_equal
 
 from gearmon.core.kinematics import bearing_frequencies
 from gearmon.diagnostics import _formats
+from gearmon.diagnostics.averaged_envelope import (
+    averaged_envelope_spectrum,
+    stream_envelope_spectrum,
+)
 from gearmon.diagnostics.averaging import (
     WindowTooLong,
-    averaged_envelope_spectrum,
     averaged_spectrum,
     leading_excerpt,
-    stream_envelope_spectrum,
     stream_spectrum,
 )
 from gearmon.diagnostics.bearing_signals import bearing_fault_signal

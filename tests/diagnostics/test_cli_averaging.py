@@ -11,7 +11,8 @@ from numpy.testing import assert_allclose
 from gearmon.cli import main
 from gearmon.core.kinematics import bearing_frequencies
 from gearmon.diagnostics import _formats
-from gearmon.diagnostics.averaging import averaged_envelope_spectrum, averaged_spectrum
+from gearmon.diagnostics.averaged_envelope import averaged_envelope_spectrum
+from gearmon.diagnostics.averaging import averaged_spectrum
 from gearmon.diagnostics.bearing_signals import bearing_fault_signal
 from gearmon.diagnostics.io import read_signal
 
