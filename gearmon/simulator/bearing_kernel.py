@@ -70,6 +70,9 @@ OUT_FX, OUT_FY, OUT_KXX, OUT_KXY, OUT_KYY, OUT_NLOADED = range(6)
 #: rows of the per-step work array of :func:`contact_lazy_nb`
 W_COS, W_SIN, W_DEPTH, W_DELTA, W_POW, W_CNOM, W_SNOM, W_ACTIVE = range(8)
 N_WORK = 8
+#: depth [m] an element not yet computed in the step carries: its deflection is then negative
+#: whatever its stale cos/sin, so the force loop needs no branch on the activity
+INACTIVE_DEPTH = 1.0
 N_OUT = 6
 
 DEFECT_NONE, DEFECT_OUTER, DEFECT_INNER, DEFECT_ELEMENT = 0, 1, 2, 3
@@ -239,12 +242,12 @@ def cage_scalars_nb(theta, params):  # pragma: no cover - compiled
     """``(cage, advance, d_ang)`` at shaft angle ``theta`` [rad]: the cage angle of element 0
     [rad], the pass advance of the jitter interpolation [-] and the defect angle [rad]."""
     cage = params[P_PHI0] + params[P_CAGE] * theta
-    advance = abs(params[P_CAGE] - params[P_REF_RATE]) * theta / _TWO_PI - 0.25
+    advance = abs(params[P_CAGE] - params[P_REF_RATE]) * theta * _INV_TWO_PI - 0.25
     d_ang = params[P_DEF0] + params[P_DEF_RATE] * theta
     return cage, advance, d_ang
 
 
-@njit(inline="always")
+@njit(cache=True)
 def nominal_nb(ca, sa, params, work):  # pragma: no cover - compiled
     """Start a step: nominal (jitter-free) cos/sin of every element from those of the cage
     angle into ``work[W_CNOM]``, ``work[W_SNOM]``, and every element marked inactive."""
@@ -252,8 +255,13 @@ def nominal_nb(ca, sa, params, work):  # pragma: no cover - compiled
     for j in range(z):
         cb = params[P_TAIL + j]
         sb = params[P_TAIL + z + j]
-        work[W_CNOM, j] = ca * cb - sa * sb
-        work[W_SNOM, j] = sa * cb + ca * sb
+        c0 = ca * cb - sa * sb
+        s0 = sa * cb + ca * sb
+        work[W_CNOM, j] = c0
+        work[W_SNOM, j] = s0
+        work[W_COS, j] = c0  # unit vector and INACTIVE_DEPTH: no deflection until computed
+        work[W_SIN, j] = s0
+        work[W_DEPTH, j] = INACTIVE_DEPTH
         work[W_ACTIVE, j] = 0.0
 
 
@@ -357,34 +365,54 @@ def jitter_bound(jitter: np.ndarray) -> float:
     return float(np.max(np.abs(jitter), initial=0.0)) + 1e-12
 
 
-@njit(inline="always")
-def contact_lazy_nb(
-    ux, uy, vx, vy, cage, advance, d_ang, work, params, jitter, jbound, out
-):  # pragma: no cover
-    """:func:`contact_nb` computing an element's state only when it can be in contact.
+@njit(cache=True)
+def activate_nb(ux, uy, cage, advance, d_ang, work, params, jitter, jbound):  # pragma: no cover
+    """Compute, for the step, the state of every element that can be in contact at ``u``.
 
-    ``work`` is float64[N_WORK, Z], started for the step by :func:`nominal_nb` (or
-    :func:`cage_state_nb`); ``cage``, ``advance``, ``d_ang`` from :func:`cage_scalars_nb` at the
-    step's shaft angle. An element is skipped while ``u . e_nominal + (|ux| + |uy|) jbound <=
-    gap`` (its deflection ``u . e(phi) - gap - depth`` cannot then be positive: the jitter moves
-    its unit vector by at most ``jbound`` and the depth is never negative); otherwise its
-    jittered cos/sin and depth are computed once for the step (rows ``W_COS``, ``W_SIN``,
-    ``W_DEPTH``, ``W_ACTIVE`` set). The result is identical to :func:`contact_nb` on the full
-    :func:`element_state_nb`: a skipped element contributes exactly zero there. The deflection of
-    every active element goes to row ``W_DELTA`` and, when positive, ``delta^(n - 1)`` to row
-    ``W_POW`` (for :func:`linearisation_bound_nb`). ``jbound`` from :func:`jitter_bound`. One
-    2-D work array rather than eight vectors: each array argument costs per call.
+    An element not yet computed in the step (``work[W_ACTIVE, j] == 0``) is left alone while
+    ``u . e_nominal + (|ux| + |uy|) jbound <= gap``: its deflection ``u . e(phi) - gap - depth``
+    cannot then be positive (the jitter turns its unit vector by at most ``jbound``, the depth is
+    never negative). Otherwise its jittered cos/sin and defect depth go to rows ``W_COS``,
+    ``W_SIN``, ``W_DEPTH`` and ``W_ACTIVE`` is set. ``cage``, ``advance``, ``d_ang`` from
+    :func:`cage_scalars_nb` at the step's shaft angle; ``jbound`` from :func:`jitter_bound`.
+    """
+    z = int(params[P_Z])
+    gap = params[P_GAP]
+    bound = (abs(ux) + abs(uy)) * jbound
+    for j in range(z):
+        if work[W_ACTIVE, j] == 0.0:
+            c0 = work[W_CNOM, j]
+            s0 = work[W_SNOM, j]
+            if ux * c0 + uy * s0 + bound > gap:
+                lo, hi, w = _pass_nb(params[P_TAIL + 2 * z + j] + advance, jitter.shape[0])
+                if w == 1.0:
+                    jit = jitter[hi, j]
+                else:
+                    jit = jitter[lo, j] + w * (jitter[hi, j] - jitter[lo, j])
+                cj, sj = cos_sin_small_nb(jit)
+                c_, s_, d_ = _element_nb(
+                    j, _TWO_PI / z, jit, cj, sj, c0, s0, cage, d_ang, int(params[P_DEFECT]),
+                    params[P_ARC_RADIUS], params[P_HALF_WIDTH], params[P_DEPTH],
+                    params[P_REFF_OUT], params[P_REFF_IN],
+                )  # fmt: skip
+                work[W_COS, j] = c_
+                work[W_SIN, j] = s_
+                work[W_DEPTH, j] = d_
+                work[W_ACTIVE, j] = 1.0
+
+
+@njit(cache=True)
+def forces_nb(ux, uy, vx, vy, work, params, out):  # pragma: no cover - compiled
+    """:func:`contact_nb` on the elements of ``work`` (rows ``W_COS``, ``W_SIN``, ``W_DEPTH``).
+
+    The elements not computed in the step carry :data:`INACTIVE_DEPTH` and so no force. The
+    deflection of every element goes to row ``W_DELTA`` and, when positive, ``delta^(n - 1)`` to
+    row ``W_POW`` (for :func:`linearisation_bound_nb`).
     """
     z = int(params[P_Z])
     k = params[P_K]
     n = params[P_N]
     gap = params[P_GAP]
-    pitch = _TWO_PI / z
-    n_pass = jitter.shape[0]
-    kind = int(params[P_DEFECT])
-    arc, hw, h = params[P_ARC_RADIUS], params[P_HALF_WIDTH], params[P_DEPTH]
-    r_out, r_in = params[P_REFF_OUT], params[P_REFF_IN]
-    bound = (abs(ux) + abs(uy)) * jbound
     fx = 0.0
     fy = 0.0
     kxx = 0.0
@@ -392,21 +420,6 @@ def contact_lazy_nb(
     kyy = 0.0
     nl = 0
     for j in range(z):
-        if work[W_ACTIVE, j] == 0.0:
-            c0 = work[W_CNOM, j]
-            s0 = work[W_SNOM, j]
-            if ux * c0 + uy * s0 + bound <= gap:
-                continue
-            lo, hi, w = _pass_nb(params[P_TAIL + 2 * z + j] + advance, n_pass)
-            jit = jitter[hi, j] if w == 1.0 else jitter[lo, j] + w * (jitter[hi, j] - jitter[lo, j])
-            cj, sj = cos_sin_small_nb(jit)
-            c_, s_, d_ = _element_nb(
-                j, pitch, jit, cj, sj, c0, s0, cage, d_ang, kind, arc, hw, h, r_out, r_in
-            )
-            work[W_COS, j] = c_
-            work[W_SIN, j] = s_
-            work[W_DEPTH, j] = d_
-            work[W_ACTIVE, j] = 1.0
         c = work[W_COS, j]
         s = work[W_SIN, j]
         delta = ux * c + uy * s - gap - work[W_DEPTH, j]
@@ -429,6 +442,22 @@ def contact_lazy_nb(
     out[OUT_KXY] = kxy
     out[OUT_KYY] = kyy
     out[OUT_NLOADED] = nl
+
+
+@njit(cache=True)
+def contact_lazy_nb(
+    ux, uy, vx, vy, cage, advance, d_ang, work, params, jitter, jbound, out
+):  # pragma: no cover
+    """:func:`contact_nb` computing an element's state only when it can be in contact.
+
+    :func:`activate_nb` then :func:`forces_nb`. ``work`` is float64[N_WORK, Z], started for the
+    step by :func:`nominal_nb` (or :func:`cage_state_nb`). The result is identical to
+    :func:`contact_nb` on the full :func:`element_state_nb`: a skipped element contributes
+    exactly zero there. Two compiled functions rather than one loop: numba/LLVM compile the fused
+    loop about twice slower (measured, 2026-12).
+    """
+    activate_nb(ux, uy, cage, advance, d_ang, work, params, jitter, jbound)
+    forces_nb(ux, uy, vx, vy, work, params, out)
 
 
 @njit(cache=True)

@@ -288,6 +288,18 @@ def _kernel(
             for r in range(n):
                 s += um[r, a_] * w_uni[r, c]
             g_uni[a_, c] = s
+    c0d = np.empty(n)  # the diagonals (used when C0, K0 and so A0 are diagonal)
+    k0d = np.empty(n)
+    a0d = np.empty(n)
+    for r in range(n):
+        c0d[r] = c0[r, r]
+        k0d[r] = k0[r, r]
+        a0d[r] = a0inv[r, r]
+    gx_uni = 0.0  # |G| over the bearing columns on uniform steps
+    gy_uni = 0.0
+    for a_ in range(3):
+        gx_uni = max(gx_uni, abs(g_uni[a_, 1]))
+        gy_uni = max(gy_uni, abs(g_uni[a_, 2]))
     q = q0.copy()
     qd = qd0.copy()
     qdd = np.zeros(n)
@@ -368,27 +380,33 @@ def _kernel(
             n_rot += 1
         cage_prev = cage
         bk.nominal_nb(ca, sa, params, work)
-        for r in range(n):
-            s = 0.0
-            for jj in range(m):
-                s += force_coef[j, jj] * force_basis[jj, r]
-            f[r] = s
-            qn[r] = q[r] + h * qd[r] + hh * qdd[r]
-            vs[r] = qd[r] + hc * qdd[r]
-        if diagonal:
+        if diagonal:  # one pass: predictors, right-hand side and, on uniform steps, A0^-1 b
             for r in range(n):
-                base[r] = f[r] - c0[r, r] * vs[r] - k0[r, r] * qn[r]
+                s = 0.0
+                for jj in range(m):
+                    s += force_coef[j, jj] * force_basis[jj, r]
+                qn_r = q[r] + h * qd[r] + hh * qdd[r]
+                vs_r = qd[r] + hc * qdd[r]
+                qn[r] = qn_r
+                vs[r] = vs_r
+                b_r = s - c0d[r] * vs_r - k0d[r] * qn_r
+                base[r] = b_r
+                y[r] = a0d[r] * b_r  # (overwritten below on a non-uniform step)
         else:
+            for r in range(n):
+                f_r = 0.0
+                for jj in range(m):
+                    f_r += force_coef[j, jj] * force_basis[jj, r]
+                qn[r] = q[r] + h * qd[r] + hh * qdd[r]
+                vs[r] = qd[r] + hc * qdd[r]
+                f[r] = f_r
             for r in range(n):
                 s = f[r]
                 for cidx in range(n):
                     s -= c0[r, cidx] * vs[cidx] + k0[r, cidx] * qn[cidx]
                 base[r] = s
         if uniform:
-            if diagonal:  # A0 diagonal: its inverse too
-                for r in range(n):
-                    y[r] = a0inv[r, r] * base[r]
-            else:
+            if not diagonal:
                 for r in range(n):
                     s = 0.0
                     for cidx in range(n):
@@ -455,11 +473,14 @@ def _kernel(
                 zz[cc] = acc[cc]
             zprev2[cc] = zprev[cc]
             zprev[cc] = acc[cc]
-        gx_norm = 0.0  # |G| over the bearing columns, for the linearisation-error test
-        gy_norm = 0.0
-        for a_ in range(3):
-            gx_norm = max(gx_norm, abs(gmm[a_, 1]))
-            gy_norm = max(gy_norm, abs(gmm[a_, 2]))
+        gx_norm = gx_uni  # |G| over the bearing columns, for the linearisation-error test
+        gy_norm = gy_uni
+        if not uniform:
+            gx_norm = 0.0
+            gy_norm = 0.0
+            for a_ in range(3):
+                gx_norm = max(gx_norm, abs(gmm[a_, 1]))
+                gy_norm = max(gy_norm, abs(gmm[a_, 2]))
         done = False
         nit = 0
         for _it in range(MAX_NEWTON):
@@ -467,8 +488,8 @@ def _kernel(
             phi[0] = k * gval + c * (uv[0] + hc * zz[0] - e_dot[j])
             ux = uq[1] + hh * zz[1]
             uyy = uq[2] + hh * zz[2]
-            bk.contact_lazy_nb(ux, uyy, uv[1] + hc * zz[1], uv[2] + hc * zz[2], cage, adv, d_ang,
-                               work, params, jitter, jbound, bout)  # fmt: skip
+            bk.activate_nb(ux, uyy, cage, adv, d_ang, work, params, jitter, jbound)
+            bk.forces_nb(ux, uyy, uv[1] + hc * zz[1], uv[2] + hc * zz[2], work, params, bout)
             phi[1] = -bout[bk.OUT_FX]
             phi[2] = -bout[bk.OUT_FY]
             d0 = k * slope * hh + c * hc
