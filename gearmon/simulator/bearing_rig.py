@@ -27,8 +27,13 @@ from numba import njit
 
 from gearmon.errors import SimulationError, check_positive
 from gearmon.simulator import bearing_kernel as bk
+from gearmon.simulator import bearing_static, jit_cache
 from gearmon.simulator.bearing_static import static_equilibrium
 from gearmon.simulator.bearings import Bearing, kernel_arrays
+
+jit_cache.guard(
+    __file__, bk.__file__, bearing_static.__file__
+)  # kernels here call bearing_kernel's compiled functions
 
 
 @dataclass(frozen=True)

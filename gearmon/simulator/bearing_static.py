@@ -28,6 +28,9 @@ from numba import njit
 
 from gearmon.errors import SimulationError, check_positive
 from gearmon.simulator import bearing_kernel as bk
+from gearmon.simulator import jit_cache
+
+jit_cache.guard(__file__, bk.__file__)  # kernels here call bearing_kernel's compiled functions
 
 
 @dataclass(frozen=True)

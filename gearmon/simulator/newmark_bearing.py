@@ -53,7 +53,10 @@ import numpy as np
 from numba import njit
 
 from gearmon.simulator import bearing_kernel as bk
+from gearmon.simulator import jit_cache
 from gearmon.simulator.newmark import NewmarkProblem, NewmarkResult, backlash_g
+
+jit_cache.guard(__file__, bk.__file__)  # kernels here call bearing_kernel's compiled functions
 
 MAX_NEWTON = 50
 #: Newton stops when the update of z = U^T a is below NEWTON_RTOL |z| + NEWTON_ATOL [m/s^2]

@@ -1,0 +1,68 @@
+"""Keep numba's on-disk cache of a module consistent with the compiled modules it calls into.
+
+``@njit(cache=True)`` keys a function's cached machine code on its own source file only. A
+kernel that calls (or inlines) compiled functions of another module keeps running the old
+callee code after that module changes, until its own file changes: a silent wrong result for
+anyone who edits or updates one file of an editable install. :func:`guard` closes the gap: called
+at the top of a module with the modules its kernels call, it stores a digest of their sources
+next to the module's cache and drops the module's cache files when the digest changes.
+
+Only numba's default cache location (the ``__pycache__`` beside the source) is handled; with
+``NUMBA_CACHE_DIR`` set, clear that directory after changing the source instead.
+
+References
+----------
+Numba documentation, "Notes on caching" (cache invalidation looks at the function's own file
+only).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+from pathlib import Path
+
+
+def _digest(files: list[Path]) -> str:
+    h = hashlib.sha256()
+    for f in files:
+        h.update(f.name.encode())
+        h.update(f.read_bytes())
+    return h.hexdigest()
+
+
+def guard(module_file: str, *dependencies: str) -> bool:
+    """Drop ``module_file``'s numba cache when one of ``dependencies`` has changed.
+
+    Parameters
+    ----------
+    module_file : str
+        ``__file__`` of the module whose kernels are cached.
+    *dependencies : str
+        ``__file__`` of every module whose compiled functions those kernels call.
+
+    Returns
+    -------
+    bool
+        True when cache files were removed.
+    """
+    if os.environ.get("NUMBA_CACHE_DIR") or os.environ.get("NUMBA_DISABLE_JIT") == "1":
+        return False
+    src = Path(module_file)
+    cache = src.parent / "__pycache__"
+    stamp = cache / f"{src.stem}.deps"
+    digest = _digest([Path(d) for d in dependencies])
+    try:
+        if stamp.exists() and stamp.read_text() == digest:
+            return False
+        removed = False
+        for f in cache.glob(f"{src.stem}.*.nb[ic]"):
+            f.unlink(missing_ok=True)
+            removed = True
+        cache.mkdir(exist_ok=True)
+        tmp = stamp.with_suffix(f".deps.{os.getpid()}")
+        tmp.write_text(digest)
+        tmp.replace(stamp)
+        return removed
+    except OSError:  # read-only install: numba falls back to its user cache; nothing to do here
+        return False
