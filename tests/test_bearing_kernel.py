@@ -72,7 +72,7 @@ def test_lazy_contact_equals_full_contact(location, extra):
     jb = bk.jitter_bound(jit)
     gen = np.random.default_rng(2)
     full, lazy = np.empty(bk.N_OUT), np.empty(bk.N_OUT)
-    work3, work = np.empty((3, z)), np.empty((bk.N_WORK, z))
+    work3, work = np.empty((3, z)), bk.new_work(z)
     skipped = 0
     for theta in gen.uniform(0, 2 * math.pi * REVS, 300):
         u = gen.normal(0, 4e-6, 2) + np.array([0.0, -6e-6])
@@ -105,7 +105,7 @@ def test_linearisation_bound_holds(theta, ux, uy, scale, ang, location, roller):
     z = int(p[bk.P_Z])
     jb = bk.jitter_bound(jit)
     dux, duy = scale * math.cos(ang), scale * math.sin(ang)
-    work, out, out_b = np.empty((bk.N_WORK, z)), np.empty(bk.N_OUT), np.empty(bk.N_OUT)
+    work, out, out_b = bk.new_work(z), np.empty(bk.N_OUT), np.empty(bk.N_OUT)
     cage, adv, d_ang = bk.cage_state_nb(theta, p, work)
     bk.contact_lazy_nb(ux, uy, 0.0, 0.0, cage, adv, d_ang, work, p, jit, jb, out)
     ex, ey = bk.linearisation_bound_nb(ux, uy, dux, duy, work, p, jb)
@@ -126,7 +126,7 @@ def test_linearisation_bound_is_tight_enough_to_use():
     p, jit = ka.params, ka.jitter
     z = int(p[bk.P_Z])
     jb = bk.jitter_bound(jit)
-    work, out = np.empty((bk.N_WORK, z)), np.empty(bk.N_OUT)
+    work, out = bk.new_work(z), np.empty(bk.N_OUT)
     cage, adv, d_ang = bk.cage_state_nb(1.0, p, work)
     bk.contact_lazy_nb(0.0, -8e-6, 0.0, 0.0, cage, adv, d_ang, work, p, jit, jb, out)
     ex, ey = bk.linearisation_bound_nb(0.0, -8e-6, 3e-12, -1e-11, work, p, jb)

@@ -67,9 +67,11 @@ N_PARAMS = 17
 P_TAIL = N_PARAMS  # cos(2 pi j / Z), then sin(2 pi j / Z), then the pass phase xi_j(0)
 
 OUT_FX, OUT_FY, OUT_KXX, OUT_KXY, OUT_KYY, OUT_NLOADED = range(6)
-#: rows of the per-step work array of :func:`contact_lazy_nb`
-W_COS, W_SIN, W_DEPTH, W_DELTA, W_POW, W_CNOM, W_SNOM, W_ACTIVE = range(8)
-N_WORK = 8
+#: rows of the work array of :func:`contact_lazy_nb` (:func:`new_work`): per step, the jittered
+#: and nominal cos/sin, depth, deflection, delta^(n - 1), activity; across steps, the jitter
+#: (angle and cos/sin) of each element's current pass once it has settled, and that pass's row
+W_COS, W_SIN, W_DEPTH, W_DELTA, W_POW, W_CNOM, W_SNOM, W_ACTIVE, W_HI, W_JIT, W_CJ, W_SJ = range(12)
+N_WORK = 12
 #: depth [m] an element not yet computed in the step carries: its deflection is then negative
 #: whatever its stale cos/sin, so the force loop needs no branch on the activity
 INACTIVE_DEPTH = 1.0
@@ -356,6 +358,13 @@ def element_state_nb(theta, params, jitter, cos_out, sin_out, depth_out):  # pra
         depth_out[j] = dep
 
 
+def new_work(z: int) -> np.ndarray:
+    """A work array for :func:`contact_lazy_nb`, float64[N_WORK, Z], with no pass cached."""
+    work = np.zeros((N_WORK, z))
+    work[W_HI] = -1.0
+    return work
+
+
 def jitter_bound(jitter: np.ndarray) -> float:
     """Bound [rad] on any element's jitter angle, for :func:`contact_lazy_nb`.
 
@@ -385,11 +394,20 @@ def activate_nb(ux, uy, cage, advance, d_ang, work, params, jitter, jbound):  # 
             s0 = work[W_SNOM, j]
             if ux * c0 + uy * s0 + bound > gap:
                 lo, hi, w = _pass_nb(params[P_TAIL + 2 * z + j] + advance, jitter.shape[0])
-                if w == 1.0:
+                if w == 1.0 and work[W_HI, j] == hi:  # settled on this pass: cached cos/sin
+                    jit = work[W_JIT, j]
+                    cj = work[W_CJ, j]
+                    sj = work[W_SJ, j]
+                elif w == 1.0:
                     jit = jitter[hi, j]
+                    cj, sj = cos_sin_small_nb(jit)
+                    work[W_HI, j] = hi
+                    work[W_JIT, j] = jit
+                    work[W_CJ, j] = cj
+                    work[W_SJ, j] = sj
                 else:
                     jit = jitter[lo, j] + w * (jitter[hi, j] - jitter[lo, j])
-                cj, sj = cos_sin_small_nb(jit)
+                    cj, sj = cos_sin_small_nb(jit)
                 c_, s_, d_ = _element_nb(
                     j, _TWO_PI / z, jit, cj, sj, c0, s0, cage, d_ang, int(params[P_DEFECT]),
                     params[P_ARC_RADIUS], params[P_HALF_WIDTH], params[P_DEPTH],

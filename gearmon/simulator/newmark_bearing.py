@@ -265,7 +265,9 @@ def _kernel(
     wc = np.empty(z_el)  # separate arrays, not views of one: no reference counting per call
     ws = np.empty(z_el)
     wd = np.empty(z_el)
-    work = np.zeros((bk.N_WORK, z_el))  # per-step element state (bearing_kernel.contact_lazy_nb)
+    work = np.zeros((bk.N_WORK, z_el))  # element states (bearing_kernel.new_work)
+    for jj in range(z_el):
+        work[bk.W_HI, jj] = -1.0
     bout = np.empty(bk.N_OUT)
     cb = params[bk.P_DAMP]
     gx, gy, hx, hy = index[0], index[1], index[2], index[3]
