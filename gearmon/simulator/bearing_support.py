@@ -13,6 +13,11 @@ A linearised twin (the bearing as its tangent radial stiffness at the operating 
 and its damping) gives the natural frequencies, the settling time and the start of the static
 Newton solve.
 
+With a flexible pinion shaft (a ``[shaft_crack]`` on the gear the bearing carries),
+:func:`with_journal` first puts the shaft between the pinion and a journal (``pinion_journal_x``,
+``pinion_journal_y``) and the bearing then acts between journal and housing: the shaft in series
+with the bearing, as the linear-support model has it (see :func:`with_journal`).
+
 References
 ----------
 Sawalhi, N. & Randall, R. B. (2008). Simulating gear and bearing interactions in the presence of
@@ -53,7 +58,8 @@ class BearingModel:
     arrays : KernelArrays
         Bearing kernel parameters and jitter.
     index : tuple of int
-        (gear x, gear y, housing x, housing y) in the full DOF vector.
+        (gear x, gear y, housing x, housing y) in the full DOF vector (journal x, y instead of
+        the gear's with :func:`with_journal`).
     gear : int
         0 pinion, 1 gear.
     radial_load : float
@@ -110,15 +116,16 @@ def bearing_model(
         bearing, shaft_angle_end=shaft_angle_end, radial_load=radial, load_angle_deg=angle, rng=rng
     )
     n = model.n
-    gx, gy = model.index(f"{name}_x"), model.index(f"{name}_y")
+    at = f"{name}_journal" if f"{name}_journal_x" in model.dof else name  # see with_journal
+    gx, gy = model.index(f"{at}_x"), model.index(f"{at}_y")
     hx, hy = n, n + 1
     k0 = np.zeros((n + 2, n + 2))
     c0 = np.zeros((n + 2, n + 2))
     k0[:n, :n] = model.k0
     c0[:n, :n] = model.c0
-    for d in (gx, gy):
-        k0[d, d] = 0.0
-        c0[d, d] = 0.0
+    for d in (gx, gy):  # the support leaves (exactly 0 without a journal)
+        k0[d, d] -= model.support_stiffness[g]
+        c0[d, d] -= model.support_damping[g]
     for d in (hx, hy):
         k0[d, d] = bearing.housing_stiffness
         c0[d, d] = bearing.housing_damping
@@ -145,6 +152,67 @@ def bearing_model(
             mat[b, a] -= val
     linear = dataclasses.replace(nonlinear, k0=kl, c0=cl)
     return BearingModel(nonlinear, linear, ka, (gx, gy, hx, hy), g, radial, angle)
+
+
+def with_journal(
+    model: GearModel, *, gear: int, shaft_stiffness: float, journal_mass: float
+) -> GearModel:
+    """Put a flexible shaft between ``gear`` and a journal that takes over the gear's support.
+
+    Two DOFs ``<gear>_journal_x``, ``<gear>_journal_y`` (mass ``journal_mass``) are appended; the
+    shaft is an isotropic spring ``shaft_stiffness`` between the gear's centre and the journal,
+    and the gear's support spring and damper move from the gear to the journal. On linear
+    supports this is exactly the series combination ``1 / (1 / k_shaft + 1 / k_support)`` the
+    shaft-crack model uses (:func:`gearmon.simulator.shaft_crack.support_increment`), with the
+    journal's mass added; a later :func:`bearing_model` replaces the journal's support by the
+    nonlinear bearing. The breathing part of the shaft stiffness is the time-varying increment
+    :mod:`gearmon.simulator.newmark_bearing` applies between gear and journal.
+
+    Parameters
+    ----------
+    model : GearModel
+        The linear-support model.
+    gear : int
+        0 pinion, 1 gear.
+    shaft_stiffness : float
+        Lateral stiffness of the shaft between gear and journal [N/m] (uncracked).
+    journal_mass : float
+        Mass lumped at the journal [kg]
+        (:func:`gearmon.simulator.shaft_crack.journal_mass`).
+
+    Returns
+    -------
+    GearModel
+
+    References
+    ----------
+    Sawalhi & Randall (2008), part I (shaft DOFs at the bearings, the gear on the shaft); Mayes &
+    Davies (1984) (the cracked shaft's stiffness between the rotor and its bearings).
+    """
+    name = ("pinion", "gear")[gear]
+    n = model.n
+    gx, gy = model.index(f"{name}_x"), model.index(f"{name}_y")
+    k0 = np.zeros((n + 2, n + 2))
+    c0 = np.zeros((n + 2, n + 2))
+    k0[:n, :n] = model.k0
+    c0[:n, :n] = model.c0
+    ks, cs = model.support_stiffness[gear], model.support_damping[gear]
+    for a, j in ((gx, n), (gy, n + 1)):
+        k0[a, a] += shaft_stiffness - ks
+        c0[a, a] -= cs
+        k0[j, j] += shaft_stiffness + ks
+        c0[j, j] += cs
+        k0[a, j] -= shaft_stiffness
+        k0[j, a] -= shaft_stiffness
+    return dataclasses.replace(
+        model,
+        dof=(*model.dof, f"{name}_journal_x", f"{name}_journal_y"),
+        mass=np.concatenate([model.mass, [journal_mass] * 2]),
+        k0=k0,
+        c0=c0,
+        v=np.concatenate([model.v, [0.0, 0.0]]),
+        force_basis=np.concatenate([model.force_basis, np.zeros((2, 2))], axis=1),
+    )
 
 
 def static_state(

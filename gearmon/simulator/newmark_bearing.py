@@ -35,6 +35,14 @@ bearing record at most 3x a linear-support one):
 :func:`integrate_reference` solves the same steps with dense full-size Newton iterations and the
 numpy bearing functions (the reference the tests compare the compiled loop with).
 
+A breathing shaft crack (``p.dk``, the increments (kxx, kxy, kyy) of the cracked shaft's
+stiffness) is linear in ``q`` but time-varying: it enters ``A0`` (``+ h^2/4 dK``) and the
+right-hand side like in :mod:`gearmon.simulator.newmark_numba`, so every step takes the
+non-uniform branch (``A0`` factored by Cholesky). It acts either from the pinion's x/y to ground
+(a cracked pinion shaft on linear supports, the bearing on the gear) or, with
+``BearingCoupling.dk_journal``, between the pinion's x/y and the journal the bearing carries
+(:func:`gearmon.simulator.bearing_support.with_journal`: shaft and bearing in series).
+
 References
 ----------
 Newmark, N. M. (1959). J. Eng. Mech. Div. ASCE 85(EM3), 67-94.
@@ -80,13 +88,18 @@ class BearingCoupling:
     theta : ndarray, shape (N + 1,)
         Shaft (inner-race) angle of the supported gear at each node [rad].
     index : ndarray of int, shape (4,)
-        Positions of (gear x, gear y, housing x, housing y) in ``q``.
+        Positions of (gear x, gear y, housing x, housing y) in ``q`` (journal x, y in place of
+        the gear's with a journal).
+    dk_journal : bool
+        The shaft-crack increment ``p.dk`` acts between ``q[0:2]`` (pinion x, y) and the journal
+        ``q[index[0:2]]``; ``False``: from ``q[0:2]`` to ground.
     """
 
     params: np.ndarray
     jitter: np.ndarray
     theta: np.ndarray
     index: np.ndarray
+    dk_journal: bool = False
 
 
 def _u_matrix(n: int, v: np.ndarray, index: np.ndarray) -> np.ndarray:
@@ -95,6 +108,15 @@ def _u_matrix(n: int, v: np.ndarray, index: np.ndarray) -> np.ndarray:
     gx, gy, hx, hy = (int(i) for i in index)
     u[gx, 1], u[hx, 1], u[gy, 2], u[hy, 2] = 1.0, -1.0, 1.0, -1.0
     return u
+
+
+def _dk_directions(n: int, bc: BearingCoupling) -> np.ndarray:
+    """``P`` (n x 2) with the shaft-crack stiffness ``P dK P^T``: pinion x/y (minus the journal's)."""
+    pk = np.zeros((n, 2))
+    pk[0, 0] = pk[1, 1] = 1.0
+    if bc.dk_journal:
+        pk[int(bc.index[0]), 0] = pk[int(bc.index[1]), 1] = -1.0
+    return pk
 
 
 # ---------------------------------------------------------------- numpy reference
@@ -116,6 +138,13 @@ def integrate_reference(p: NewmarkProblem, *, h_uniform: float | None = None) ->
     dte = np.zeros(p.n_out)
     force = np.zeros(p.n_out)
     iters = np.zeros(p.n_out, dtype=np.int64)
+    pk = _dk_directions(n, bc)
+
+    def kdk(i):  # the shaft crack's stiffness increment at node i, n x n
+        if p.dk is None:
+            return np.zeros((n, n))
+        d = p.dk[i]
+        return pk @ np.array([[d[0], d[1]], [d[1], d[2]]]) @ pk.T
 
     def state(i):
         _, c, s, d = bk.element_state(float(bc.theta[i]), bc.params, bc.jitter)
@@ -131,7 +160,7 @@ def integrate_reference(p: NewmarkProblem, *, h_uniform: float | None = None) ->
     def accel(i, q, qd):
         f = p.force_coef[i] @ p.force_basis
         fm, _, out = nonlinear(i, q, qd, p.k_right[i], p.c_right[i], state(i))
-        rhs = f - p.c0 @ qd - p.k0 @ q - p.v * fm + pb @ out[[bk.OUT_FX, bk.OUT_FY]]
+        rhs = f - p.c0 @ qd - (p.k0 + kdk(i)) @ q - p.v * fm + pb @ out[[bk.OUT_FX, bk.OUT_FY]]
         return rhs / p.mass
 
     def record(i, q, qd, qdd, it):
@@ -159,8 +188,9 @@ def integrate_reference(p: NewmarkProblem, *, h_uniform: float | None = None) ->
         hh, hc = h * h / 4, h / 2
         u_star = q + h * qd + hh * qdd
         v_star = qd + hc * qdd
-        a0 = mmat + hc * p.c0 + hh * p.k0
-        base = f - p.c0 @ v_star - p.k0 @ u_star
+        kj = p.k0 + kdk(j)
+        a0 = mmat + hc * p.c0 + hh * kj
+        base = f - p.c0 @ v_star - kj @ u_star
         st = state(j)
         a = qdd.copy()
         done = False
@@ -248,10 +278,42 @@ def _g(delta, b):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
+def _dk_force(dk, i, q, mode, jx, jy, out):  # pragma: no cover - compiled
+    """Subtract the shaft-crack force ``P dK[i] P^T q`` from ``out`` (mode 1 ground, 2 journal)."""
+    rx = q[0]
+    ry = q[1]
+    if mode == 2:
+        rx -= q[jx]
+        ry -= q[jy]
+    fx = dk[i, 0] * rx + dk[i, 1] * ry
+    fy = dk[i, 1] * rx + dk[i, 2] * ry
+    out[0] -= fx
+    out[1] -= fy
+    if mode == 2:
+        out[jx] += fx
+        out[jy] += fy
+
+
+@njit(cache=True)
+def _dk_matrix(dk, j, hh, mode, jx, jy, amat):  # pragma: no cover - compiled
+    """Add ``h^2/4 P dK[j] P^T`` to ``amat`` (mode 1: on the pinion's x/y; 2: pinion - journal)."""
+    nd = 2 if mode == 2 else 1
+    for a_ in range(nd):
+        ax, ay, sa = (0, 1, 1.0) if a_ == 0 else (jx, jy, -1.0)
+        for b_ in range(nd):
+            bx, by, sb = (0, 1, 1.0) if b_ == 0 else (jx, jy, -1.0)
+            f = hh * sa * sb
+            amat[ax, bx] += f * dk[j, 0]
+            amat[ax, by] += f * dk[j, 1]
+            amat[ay, bx] += f * dk[j, 1]
+            amat[ay, by] += f * dk[j, 2]
+
+
+@njit(cache=True)
 def _kernel(
     t, mass, c0, k0, v, k_left, k_right, c_left, c_right, e, e_dot, force_coef, force_basis,
     out_index, select, q0, qd0, backlash, limit, h_uniform, a0inv, diagonal, theta_b, params,
-    jitter, jbound, index, values, dte, mforce, iters,
+    jitter, jbound, index, values, dte, mforce, iters, dk, has_dk,
 ):  # fmt: skip  # pragma: no cover - compiled
     n = mass.size
     nsteps = t.size - 1
@@ -337,6 +399,8 @@ def _kernel(
                 for cidx in range(n):
                     s -= c0[r, cidx] * qd[cidx] + k0[r, cidx] * q[cidx]
                 base[r] = s
+            if has_dk != 0:  # breathing shaft crack (has_dk 1: to ground, 2: to the journal)
+                _dk_force(dk, i, q, has_dk, gx, gy, base)
             base[gx] += bout[bk.OUT_FX]
             base[hx] -= bout[bk.OUT_FX]
             base[gy] += bout[bk.OUT_FY]
@@ -384,7 +448,9 @@ def _kernel(
                 for cidx in range(n):
                     s -= c0[r, cidx] * vs[cidx] + k0[r, cidx] * qn[cidx]
                 base[r] = s
-        if uniform:
+        if has_dk != 0:
+            _dk_force(dk, j, qn, has_dk, gx, gy, base)
+        if uniform and has_dk == 0:  # a shaft crack changes A0 on every step
             if diagonal:  # A0 diagonal: its inverse too
                 for r in range(n):
                     y[r] = a0inv[r, r] * base[r]
@@ -404,6 +470,8 @@ def _kernel(
                 rhs[r, 0] = base[r]
                 for cc in range(3):
                     rhs[r, cc + 1] = um[r, cc]
+            if has_dk != 0:
+                _dk_matrix(dk, j, hh, has_dk, gx, gy, amat)
             _chol_solve_multi(amat, rhs, sol)
             for r in range(n):
                 y[r] = sol[r, 0]
@@ -559,8 +627,6 @@ def integrate(
     ----------
     Newmark (1959); Woodbury (1950), see the module docstring.
     """
-    if p.dk is not None:
-        raise NotImplementedError("a breathing shaft crack together with a bearing")
     if h_uniform is None:
         h_uniform = float(np.median(np.diff(p.t)))
     a0 = np.diag(p.mass) + 0.5 * h_uniform * p.c0 + 0.25 * h_uniform**2 * p.k0
@@ -590,6 +656,8 @@ def integrate(
         bk.jitter_bound(bc.jitter),
         np.ascontiguousarray(bc.index, dtype=np.int64),
         values, dte, force, iters,
+        np.ascontiguousarray(np.zeros((1, 3)) if p.dk is None else p.dk, dtype=f64),
+        0 if p.dk is None else (2 if bc.dk_journal else 1),
     )  # fmt: skip
     if p.out_index[0] >= 0:
         ref = integrate_reference(_first_node(p))
@@ -609,5 +677,6 @@ def _first_node(p: NewmarkProblem) -> NewmarkProblem:
         t=p.t[one], k_left=p.k_left[one], k_right=p.k_right[one], c_left=p.c_left[one],
         c_right=p.c_right[one], e=p.e[one], e_dot=p.e_dot[one], force_coef=p.force_coef[one],
         out_index=np.zeros(1, dtype=np.int64), n_out=1,
+        dk=None if p.dk is None else p.dk[one],
         bearing=dataclasses.replace(bc, theta=bc.theta[one]),
     )  # fmt: skip

@@ -1,7 +1,7 @@
 """The labels and metadata a simulated :class:`~gearmon.simulator.record.Record` carries.
 
 Every scenario parameter (defaults spelled out), the labels a dataset or classifier needs
-(``condition``, ``load_kind``, crack gear, tooth, depth in percent and mm, angle and case,
+(``condition``, ``faults``, ``load_kind``, crack gear, tooth, depth in percent and mm, angle and case,
 fluctuation amplitude and frequency, speed), the seed, the gearmon version, and what the run
 found (natural frequencies, settling time, internal rate, decimation).
 """
@@ -24,11 +24,17 @@ def section(scenario: Any, name: str) -> Any:
     return value
 
 
-def condition(scenario: Any) -> str:
+def faults(scenario: Any) -> list[str]:
+    """The faults present, in the order ``crack``, ``shaft_crack``, ``bearing``.
+
+    ``condition`` is ``healthy``, the single fault, or ``compound`` for two or more; this list
+    tells the compound records apart (tooth crack + bearing: ``["crack", "bearing"]``; shaft
+    crack + bearing: ``["shaft_crack", "bearing"]``). A shaft crack of depth ratio 0 is no fault.
+    """
     cracks = tuple(getattr(scenario, "cracks", ()) or ())
     shaft = section(scenario, "shaft_crack")
     bearing = section(scenario, "bearing_fault") or section(scenario, "bearing")
-    faults = [
+    return [
         name
         for name, present in (
             ("crack", bool(cracks)),
@@ -37,9 +43,14 @@ def condition(scenario: Any) -> str:
         )
         if present
     ]
-    if not faults:
+
+
+def condition(scenario: Any) -> str:
+    """``healthy``, ``crack``, ``shaft_crack``, ``bearing``, or ``compound`` (two or more faults)."""
+    found = faults(scenario)
+    if not found:
         return "healthy"
-    return faults[0] if len(faults) == 1 else "compound"
+    return found[0] if len(found) == 1 else "compound"
 
 
 @functools.lru_cache(maxsize=256)
@@ -115,6 +126,10 @@ def metadata(scenario: Any, plan: Any) -> dict[str, Any]:
             "bpfi_hz": fq.bpfi * fr,
             "bsf_hz": fq.bsf * fr,
             "ftf_hz": fq.ftf * fr,
+            "journal": None if "pinion_journal_x" not in m.dof else {
+                "mass_kg": float(m.mass[m.index("pinion_journal_x")]),
+                "shaft_stiffness_n_m": float(-m.k0[m.index("pinion_x"), m.index("pinion_journal_x")]),
+            },
             "jitter_seed": (
                 f"numpy SeedSequence({int(sensor.seed)}).spawn(2)[1] ([sensor] seed, child 1)"
             ),
@@ -122,6 +137,7 @@ def metadata(scenario: Any, plan: Any) -> dict[str, Any]:
     return {
         "scenario": str(getattr(scenario, "name", "scenario")),
         "condition": condition(scenario),
+        "faults": faults(scenario),
         "load_kind": load.kind,
         **crack_labels(scenario.gear_pair, cracks),
         "shaft_crack_depth_ratio": None if shaft is None else shaft.depth_ratio,

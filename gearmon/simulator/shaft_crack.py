@@ -245,3 +245,45 @@ def support_increment(
     dets = sxx * syy - sxy**2
     txx, txy, tyy = syy / dets, -sxy / dets, sxx / dets
     return k_base, np.stack([txx - k_base, txy, tyy - k_base], axis=-1)
+
+
+#: Rayleigh's effective mass of a simply supported beam under a central load is 17/35 of the
+#: beam's mass; the lumped journal carries the rest
+JOURNAL_MASS_FRACTION = 18.0 / 35.0
+
+
+def journal_mass(section: ShaftCrack, density: float) -> float:
+    """Mass [kg] lumped at the journal when the shaft sits between the pinion and a bearing.
+
+    With a nonlinear rolling bearing the shaft is a spring between the pinion hub and a journal
+    (the shaft at its bearings) that the bearing carries. The shaft's mass
+    ``rho pi D^2 / 4 L`` is split as in Rayleigh's lumping of a simply supported beam with a
+    central load: 17/35 moves with the load point, the remaining 18/35 is given to the journal.
+    The pinion keeps the disc mass of the linear-support model (which leaves the shaft's mass
+    out altogether), so the 17/35 share is left out there too.
+
+    Parameters
+    ----------
+    section : ShaftCrack
+        The [shaft_crack] table (shaft diameter and span).
+    density : float
+        Shaft density [kg/m^3].
+
+    Returns
+    -------
+    float
+
+    References
+    ----------
+    Rao, S. S. (2011). Mechanical Vibrations, 5th ed., Pearson, sec. 2.8 (Rayleigh's effective
+    mass of a beam, 17/35 m at mid-span).
+
+    Examples
+    --------
+    >>> sec = ShaftCrack(shaft_diameter_mm=20, span_mm=100, depth_ratio=0.0)
+    >>> round(journal_mass(sec, 7850.0), 4)
+    0.1268
+    """
+    d = section.shaft_diameter_mm * 1e-3
+    span = section.span_mm * 1e-3
+    return JOURNAL_MASS_FRACTION * density * math.pi * d * d / 4.0 * span

@@ -22,6 +22,14 @@ housing period, and the step is a Newton iteration on the mesh and bearing force
 ``SeedSequence([sensor] seed)`` (the noise uses the root stream); the default sensor is then the
 housing acceleration at the bearing (``<gear>_housing``, along y).
 
+A ``[shaft_crack]`` (always in the pinion shaft) with the bearing on the pinion: the shaft becomes a
+spring between the pinion and a journal (two DOFs, 18/35 of the shaft's mass) that the bearing
+carries, the uncracked stiffness in the constant matrices and the breathing increment
+``K_shaft(theta) - K_closed`` between pinion and journal
+(:func:`gearmon.simulator.bearing_support.with_journal`): shaft and bearing in series, as on linear
+supports, where the two springs are condensed into one. With the bearing on the gear the pinion's
+linear support is the usual series combination and the increment acts on the pinion's x/y.
+
 A run whose state becomes non-finite or grows beyond 1000 times the static deflection raises
 :class:`gearmon.errors.SimulationError` naming the scenario; nothing is returned or written.
 """
@@ -220,17 +228,28 @@ def plan_run(
     backlash = _section(scenario, "backlash")
     bearing = _section(scenario, "bearing")
     op.check_torques(pair.teeth)
-    if bearing is not None and shaft is not None:
-        raise ScenarioError("a [bearing] together with a [shaft_crack] is not modelled")
     if tvms is None:
         tvms = scenario_tvms(scenario)
 
     shaft_k = None
     k_pinion = None
+    # shaft crack in the pinion shaft and the pinion on the bearing: shaft between pinion and journal
+    on_journal = shaft is not None and bearing is not None and bearing.gear == "pinion"
     if shaft is not None:
         shaft_k = shaft_stiffness(shaft, pair.youngs_modulus, pair.poisson_ratio)
-        k_pinion = 1.0 / (1.0 / shaft_k.closed + 1.0 / dyn.support_stiffness_n_m)
+        if not on_journal:
+            k_pinion = 1.0 / (1.0 / shaft_k.closed + 1.0 / dyn.support_stiffness_n_m)
     model = build_model(pair, dyn, pinion_support_stiffness=k_pinion)
+    if on_journal:
+        from gearmon.simulator.bearing_support import with_journal
+        from gearmon.simulator.shaft_crack import journal_mass
+
+        model = with_journal(
+            model,
+            gear=0,
+            shaft_stiffness=shaft_k.closed,
+            journal_mass=journal_mass(shaft, dyn.density_kg_m3),
+        )
     bm = None
     if bearing is not None:
         from gearmon.simulator.bearing_support import bearing_model, jitter_rng
@@ -342,7 +361,9 @@ def plan_run(
         out_index[rows] = np.arange(rows.size)
 
     dk = None
-    if shaft_k is not None:
+    if shaft_k is not None and on_journal:  # the shaft's own increment, pinion to journal
+        dk = shaft_k.matrix(theta) - shaft_k.closed * np.array([1.0, 0.0, 1.0])
+    elif shaft_k is not None:
         _, dk = support_increment(shaft_k, dyn.support_stiffness_n_m, theta)
 
     b = 0.0
@@ -389,6 +410,7 @@ def plan_run(
             jitter=bm.arrays.jitter,
             theta=theta_b,
             index=np.array([where[i] for i in bm.index], dtype=np.int64),
+            dk_journal=on_journal,
         )
     problem = NewmarkProblem(
         t=t,
