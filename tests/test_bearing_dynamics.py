@@ -166,15 +166,6 @@ def test_x_is_coupled_and_other_locations_work():
         simulate(scenario(bearing=False, duration=0.05, location="pinion_housing"))
 
 
-def test_bearing_with_shaft_crack_is_refused():
-    from gearmon.simulator.dynamics_config import ShaftCrack
-
-    sc = scenario("outer", duration=0.05)
-    sc.shaft_crack = ShaftCrack(shaft_diameter_mm=16.7, span_mm=100, depth_ratio=0.3)
-    with pytest.raises(ScenarioError, match="not modelled"):
-        simulate(sc)
-
-
 # ---------------------------------------------------------------- envelope validation
 
 

@@ -65,7 +65,8 @@ def test_every_library_scenario_loads_and_simulates(name):
         assert np.all(np.isfinite(ch))
     md = rec.metadata
     if sc.bearing is not None:
-        expected = "compound" if sc.cracks else "bearing"
+        shaft = sc.shaft_crack is not None and sc.shaft_crack.depth_ratio > 0
+        expected = "compound" if sc.cracks or shaft else "bearing"
     else:
         expected = "crack" if sc.cracks else "shaft_crack" if sc.shaft_crack else "healthy"
     assert md["condition"] == expected

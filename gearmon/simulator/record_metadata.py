@@ -112,6 +112,13 @@ def metadata(scenario: Any, plan: Any) -> dict[str, Any]:
         brg = section(scenario, "bearing")
         fr = plan.speed.omega0 / (2 * math.pi) * (1.0 if bm.gear == 0 else m.ratio)
         fq = brg.frequencies()
+        journal = None  # the flexible pinion shaft of a [shaft_crack] between pinion and bearing
+        if "pinion_journal_x" in m.dof:
+            jx = m.index("pinion_journal_x")
+            journal = {
+                "mass_kg": float(m.mass[jx]),
+                "shaft_stiffness_n_m": float(-m.k0[m.index("pinion_x"), jx]),
+            }
         meta_bearing = {
             "gear": brg.gear,
             "defect_location": None if brg.defect is None else brg.defect.location,
@@ -126,10 +133,7 @@ def metadata(scenario: Any, plan: Any) -> dict[str, Any]:
             "bpfi_hz": fq.bpfi * fr,
             "bsf_hz": fq.bsf * fr,
             "ftf_hz": fq.ftf * fr,
-            "journal": None if "pinion_journal_x" not in m.dof else {
-                "mass_kg": float(m.mass[m.index("pinion_journal_x")]),
-                "shaft_stiffness_n_m": float(-m.k0[m.index("pinion_x"), m.index("pinion_journal_x")]),
-            },
+            "journal": journal,
             "jitter_seed": (
                 f"numpy SeedSequence({int(sensor.seed)}).spawn(2)[1] ([sensor] seed, child 1)"
             ),
