@@ -20,6 +20,17 @@ puts sidebands at ``f_m +- n f_r`` for every n >= 1; the cos^2 one, whose stiffn
 half revolution, only at even n (``f_m +- 2 f_r, +- 4 f_r ...``), up to the weak odd ones the
 interaction with the rotating anisotropy creates.
 
+Where the shaft sits in the support: the crack's flexibility is that of the shaft between the
+gear and its bearings, so the shaft is in series with the bearings (Mayes & Davies 1984 put the
+cracked rotor's stiffness between the rotor stations and the bearing stations; Dimarogonas 1996).
+On linear bearings the two springs condense into one support stiffness,
+:func:`support_increment`. A nonlinear rolling bearing cannot be condensed that way: the shaft is
+then a spring between the pinion and a journal (the shaft at its bearings, :func:`journal_mass`)
+that the bearing carries, as the shaft stations at the bearings in Sawalhi & Randall's
+gear-bearing model (2008); the breathing increment ``K(phi) - K_c`` acts between pinion and
+journal (:func:`gearmon.simulator.bearing_support.with_journal`). A stiffness in parallel with the
+bearing would be a second load path to ground that the shaft does not provide.
+
 References
 ----------
 Dimarogonas, A. D. & Papadopoulos, C. A. (1983). Vibration of cracked shafts in bending. J. Sound
@@ -31,6 +42,10 @@ containing a transverse crack in a rotor. J. Vib. Acoust. Stress Reliab. Des. 10
 doi:10.1115/1.3269142
 Tada, H., Paris, P. C. & Irwin, G. R. (2000). The Stress Analysis of Cracks Handbook, 3rd ed.,
 ASME, p. 52-53 (edge-cracked strip in tension and bending).
+Dimarogonas, A. D. (1996). Vibration of cracked structures: a state of the art review. Eng.
+Fract. Mech. 55(5), 831-857. doi:10.1016/0013-7944(94)00175-8
+Sawalhi, N. & Randall, R. B. (2008). Simulating gear and bearing interactions in the presence of
+faults, part I. Mech. Syst. Signal Process. 22(8), 1924-1951. doi:10.1016/j.ymssp.2007.12.001
 """
 
 from __future__ import annotations
