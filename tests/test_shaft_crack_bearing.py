@@ -24,7 +24,7 @@ from gearmon.simulator.dynamics_config import Dynamics, ShaftCrack
 from gearmon.simulator.model import build_model
 from gearmon.simulator.newmark_bearing import NEWTON_RTOL_FAST
 from gearmon.simulator.scenario import load_scenario
-from gearmon.simulator.shaft_crack import journal_mass, shaft_stiffness
+from gearmon.simulator.shaft_crack import journal_mass, shaft_stiffness, support_increment
 from gearmon.simulator.simulation import plan_run, run_plan, simulate
 
 FR, FM = 25.0, 900.0
@@ -54,6 +54,22 @@ def test_journal_is_the_series_support_on_linear_supports():
     assert_allclose(q_split[: series.n], q_series, rtol=1e-10)
     # the journal carries the support's share of the deflection: k_shaft / (k_shaft + k_support)
     assert_allclose(q_split[-1], q_series[1] * ks.closed / (ks.closed + 1e8), rtol=1e-10)
+    # the breathing increment K(phi) - K_c between pinion and journal is the linear model's
+    # series increment (support_increment) once the journal is condensed out: fully open crack
+    cracked = shaft_stiffness(shaft(0.5), PAIR.youngs_modulus, PAIR.poisson_ratio)
+    theta = np.array([np.pi])
+    d = (cracked.matrix(theta) - cracked.closed * np.array([1.0, 0.0, 1.0]))[0]
+    pk = np.zeros((split.n, 2))
+    pk[0, 0] = pk[1, 1] = 1.0
+    pk[-2, 0] = pk[-1, 1] = -1.0
+    k_split = split.stiffness(k_mesh) + pk @ np.array([[d[0], d[1]], [d[1], d[2]]]) @ pk.T
+    _, dk = support_increment(cracked, 1e8, theta)
+    k_series = series.stiffness(k_mesh)
+    k_series[:2, :2] += np.array([[dk[0, 0], dk[0, 1]], [dk[0, 1], dk[0, 2]]])
+    f = 250.0 * series.force_basis[0]
+    q_open = np.linalg.solve(k_split, np.concatenate([f, [0.0, 0.0]]))
+    assert_allclose(q_open[: series.n], np.linalg.solve(k_series, f), rtol=1e-10)
+    assert q_open[1] < 1.5 * q_split[1]  # open: k_xi = 0.42 k_c, the pinion sinks further (y < 0)
     # journal mass: 18/35 of the shaft's (Rayleigh: 17/35 moves with the mid-span load)
     m_shaft = 7850.0 * np.pi * 0.0167**2 / 4 * 0.1
     assert_allclose(split.mass[-1], 18 / 35 * m_shaft, rtol=1e-12)
@@ -65,7 +81,7 @@ def test_compiled_matches_numpy_reference(gear):
 
     Tolerance as in test_bearing_dynamics.test_compiled_matches_numpy_reference (the compiled
     step is accepted at NEWTON_RTOL_FAST = 1e-8, the reference iterates to 1e-11): 2e-9 of the
-    largest value. Measured 7e-11 (pinion: shaft to the journal).
+    largest value. Measured 7.2e-11 (pinion: shaft to the journal), 4.0e-10 (bearing on the gear).
     """
     plan = plan_run(compound(0.5, gear=gear, duration=0.006, settling=0.002))
     assert (plan.problem.bearing.dk_journal, "pinion_journal_x" in plan.model.dof) == (
@@ -80,7 +96,7 @@ def test_compiled_matches_numpy_reference(gear):
 @pytest.mark.parametrize("gear", ["pinion", "gear"])
 def test_zero_depth_increment_changes_nothing(gear):
     """a/D = 0: the increment is exactly 0 and the forced non-uniform steps give the record of the
-    uniform path to 1e-9 (the shaft's flexibility itself stays: a [shaft_crack] table adds the
+    uniform path to 1e-9 (measured 9e-15; the shaft's flexibility itself stays: a [shaft_crack] table adds the
     uncracked shaft in series with the support, as on linear supports)."""
     plan = plan_run(compound(0.0, gear=gear, duration=0.05, settling=0.01))
     assert np.max(np.abs(plan.problem.dk)) <= 1e-9 * 1e8
