@@ -95,9 +95,10 @@ def test_compiled_matches_numpy_reference(gear):
 
 @pytest.mark.parametrize("gear", ["pinion", "gear"])
 def test_zero_depth_increment_changes_nothing(gear):
-    """a/D = 0: the increment is exactly 0 and the forced non-uniform steps give the record of the
-    uniform path to 1e-9 (measured 9e-15; the shaft's flexibility itself stays: a [shaft_crack] table adds the
-    uncracked shaft in series with the support, as on linear supports)."""
+    """a/D = 0: the increment is 0 up to round-off and the forced non-uniform steps give the
+    record of the uniform path to 1e-9 (measured 9e-15). The shaft's flexibility itself stays: a
+    [shaft_crack] table adds the uncracked shaft in series with the support, as it does on linear
+    supports, so a/D = 0 is not the record without the table."""
     plan = plan_run(compound(0.0, gear=gear, duration=0.05, settling=0.01))
     assert np.max(np.abs(plan.problem.dk)) <= 1e-9 * 1e8
     with_dk = run_plan(plan)
