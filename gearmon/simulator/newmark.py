@@ -181,9 +181,9 @@ def integrate_reference(p: NewmarkProblem, *, h_uniform: float | None = None) ->
     (Newton-Raphson iteration for nonlinear systems).
     """
     if p.bearing is not None:
-        from gearmon.simulator import newmark_bearing
+        from gearmon.simulator import newmark_bearing_reference
 
-        return newmark_bearing.integrate_reference(p, h_uniform=h_uniform)
+        return newmark_bearing_reference.integrate_reference(p, h_uniform=h_uniform)
     t = p.t
     mmat = np.diag(p.mass)
     vv = np.outer(p.v, p.v)

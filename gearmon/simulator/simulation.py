@@ -402,7 +402,7 @@ def plan_run(
     ix = np.ix_(keep, keep)
     coupling = None
     if bm is not None:
-        from gearmon.simulator.newmark_bearing import BearingCoupling
+        from gearmon.simulator.newmark_bearing_reference import BearingCoupling
 
         where = {int(d): j for j, d in enumerate(keep)}
         coupling = BearingCoupling(
