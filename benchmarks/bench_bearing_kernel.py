@@ -27,7 +27,7 @@ jit_cache.guard(__file__, bk.__file__)
 def _loop_state(thetas, params, jitter, work):  # pragma: no cover - compiled
     acc = 0.0
     for i in range(thetas.size):
-        bk.element_state_nb(thetas[i], params, jitter, work[0], work[1], work[2])
+        bk.element_state_nb(thetas[i], params, jitter, work)
         acc += work[0, 0]
     return acc
 
@@ -36,7 +36,7 @@ def _loop_state(thetas, params, jitter, work):  # pragma: no cover - compiled
 def _loop_contact(us, params, work, out):  # pragma: no cover - compiled
     acc = 0.0
     for i in range(us.shape[0]):
-        bk.contact_nb(us[i, 0], us[i, 1], 0.0, 0.0, work[0], work[1], work[2], params, out)
+        bk.contact_nb(us[i, 0], us[i, 1], 0.0, 0.0, work, params, out)
         acc += out[0]
     return acc
 
@@ -92,10 +92,10 @@ def main() -> None:
         thetas = np.linspace(0.0, 2 * math.pi * 25, n)
         gen = np.random.default_rng(0)
         us = np.column_stack([gen.normal(0, 2e-6, n), -18e-6 + gen.normal(0, 2e-6, n)])
-        work, out = np.empty((3, b.elements)), np.empty(bk.N_OUT)
+        work, out = bk.new_work(b.elements), np.empty(bk.N_OUT)
         t_lin = _best(_loop_linear, us, 1e8, 1e3) / n
         t_state = _best(_loop_state, thetas, ka.params, ka.jitter, work) / n
-        bk.element_state_nb(1.0, ka.params, ka.jitter, work[0], work[1], work[2])
+        bk.element_state_nb(1.0, ka.params, ka.jitter, work)
         t_contact = _best(_loop_contact, us, ka.params, work, out) / n
         t_full = _best(_loop_full, thetas, us, ka.params, ka.jitter, work, out) / n
         lw, jb = bk.new_work(b.elements), bk.jitter_bound(ka.jitter)

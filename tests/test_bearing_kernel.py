@@ -40,7 +40,7 @@ def test_numba_kernel_matches_numpy_reference(location, extra):
     _, ka = _arrays(location, **({"jitter_percent": 2.0} | extra))
     gen = np.random.default_rng(1)
     z = int(ka.params[bk.P_Z])
-    work, out = np.empty((3, z)), np.empty(bk.N_OUT)
+    work, out = bk.new_work(z), np.empty(bk.N_OUT)
     worst = 0.0
     thetas = np.concatenate([gen.uniform(0, 2 * math.pi * REVS, 300), [0.0]])
     for theta in thetas:
@@ -72,7 +72,7 @@ def test_lazy_contact_equals_full_contact(location, extra):
     jb = bk.jitter_bound(jit)
     gen = np.random.default_rng(2)
     full, lazy = np.empty(bk.N_OUT), np.empty(bk.N_OUT)
-    work3, work = np.empty((3, z)), bk.new_work(z)
+    work3, work = bk.new_work(z), bk.new_work(z)
     skipped = 0
     for theta in gen.uniform(0, 2 * math.pi * REVS, 300):
         u = gen.normal(0, 4e-6, 2) + np.array([0.0, -6e-6])

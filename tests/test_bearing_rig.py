@@ -31,7 +31,7 @@ def _oracle(b, r, duration):
     """solve_ivp (DOP853, rtol 1e-10) on the same 4-DOF ODE with the same kernel arrays."""
     p, jit = r.params, r.jitter
     kh, ch, mh = b.housing_stiffness, b.housing_damping, b.housing_mass_kg
-    work, out = np.empty((3, b.elements)), np.empty(bk.N_OUT)
+    work, out = bk.new_work(b.elements), np.empty(bk.N_OUT)
 
     def rhs(t, y):
         q, v = y[:4], y[4:]

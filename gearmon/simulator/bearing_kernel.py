@@ -24,13 +24,14 @@ tables (:func:`fill_tables`); built by :func:`gearmon.simulator.bearings.kernel_
 ``out`` : float64[N_OUT]: ``fx, fy`` force of the bearing on the journal [N] (restoring, including
 damping), ``kxx, kxy, kyy`` tangent stiffness -df/du [N/m] (contact part; the damping tangent
 is ``params[P_DAMP]`` on the diagonal), ``n_loaded`` the number of elements in contact.
+``work`` : float64[N_WORK, Z] (:func:`new_work`), rows ``W_*``: the elements' state.
 ``u = (ux, uy)`` journal (inner race) minus housing (outer race) displacement [m], ``v`` its
 velocity [m/s]; ``theta`` the shaft (inner race) angle [rad].
 
 Use in a Newmark/Newton step loop (as :mod:`gearmon.simulator.bearing_rig` does)
 -------------------------------------------------------------------------------
-Per step: ``element_state_nb(theta_{n+1}, params, jitter, work[0], work[1], work[2])``. Per
-Newton iteration: ``contact_nb(u, v, work[0], work[1], work[2], params, out)`` with u, v the
+Per step: ``element_state_nb(theta_{n+1}, params, jitter, work)``. Per Newton iteration:
+``contact_nb(u, v, work, params, out)`` with u, v the
 relative journal-housing displacement and velocity of the iterate; add ``-f`` to the residual of
 the journal's x, y rows and ``+f`` to the housing's; add the tangent
 ``K_t + (gamma / (beta h)) c_b I`` with the pattern [[+K, -K], [-K, +K]] on (journal, housing)
@@ -312,56 +313,36 @@ def _element_nb(
 
 
 @njit(cache=True)
-def element_state_nb(theta, params, jitter, cos_out, sin_out, depth_out):  # pragma: no cover
-    """Fill ``cos_out``, ``sin_out``, ``depth_out`` (float64[Z]) at shaft angle ``theta``.
+def element_state_nb(theta, params, jitter, work):  # pragma: no cover - compiled
+    """Every element's state at shaft angle ``theta`` into ``work`` (:func:`new_work`).
 
+    Rows ``W_COS``, ``W_SIN``, ``W_DEPTH`` (jittered cos/sin, defect depth [m]) and ``W_ACTIVE``.
     cos/sin of the common cage angle once, then each element by rotating with the tabulated
     cos/sin of its nominal offset (``params[P_TAIL:]``) and of its small jitter angle.
     """
-    cage, advance, d_ang = cage_scalars_nb(theta, params)
+    cage, advance, d_ang = cage_state_nb(theta, params, work)
     z = int(params[P_Z])
-    ca = math.cos(cage)
-    sa = math.sin(cage)
     for j in range(z):
-        cb = params[P_TAIL + j]
-        sb = params[P_TAIL + z + j]
-        cos_out[j] = ca * cb - sa * sb
-        sin_out[j] = sa * cb + ca * sb
-    pitch = _TWO_PI / z
-    n_pass = jitter.shape[0]
-    kind = int(params[P_DEFECT])
-    arc, hw, h = params[P_ARC_RADIUS], params[P_HALF_WIDTH], params[P_DEPTH]
-    r_out, r_in = params[P_REFF_OUT], params[P_REFF_IN]
-    for j in range(z):
-        lo, hi, w = _pass_nb(params[P_TAIL + 2 * z + j] + advance, n_pass)
+        lo, hi, w = _pass_nb(params[P_TAIL + 2 * z + j] + advance, jitter.shape[0])
         jit = jitter[hi, j] if w == 1.0 else jitter[lo, j] + w * (jitter[hi, j] - jitter[lo, j])
         cj, sj = cos_sin_small_nb(jit)
         c, s, dep = _element_nb(
-            j,
-            pitch,
-            jit,
-            cj,
-            sj,
-            cos_out[j],
-            sin_out[j],
-            cage,
-            d_ang,
-            kind,
-            arc,
-            hw,
-            h,
-            r_out,
-            r_in,
-        )
-        cos_out[j] = c
-        sin_out[j] = s
-        depth_out[j] = dep
+            j, _TWO_PI / z, jit, cj, sj, work[W_CNOM, j], work[W_SNOM, j], cage, d_ang,
+            int(params[P_DEFECT]), params[P_ARC_RADIUS], params[P_HALF_WIDTH], params[P_DEPTH],
+            params[P_REFF_OUT], params[P_REFF_IN],
+        )  # fmt: skip
+        work[W_COS, j] = c
+        work[W_SIN, j] = s
+        work[W_DEPTH, j] = dep
+        work[W_ACTIVE, j] = 1.0
 
 
-def new_work(z: int) -> np.ndarray:
-    """A work array for :func:`contact_lazy_nb`, float64[N_WORK, Z], with no pass cached."""
+@njit(cache=True)
+def new_work(z):  # pragma: no cover - compiled (callable from Python too)
+    """A work array float64[N_WORK, Z] for the ``_nb`` functions, with no pass cached."""
     work = np.zeros((N_WORK, z))
-    work[W_HI] = -1.0
+    for j in range(z):
+        work[W_HI, j] = -1.0
     return work
 
 
@@ -525,44 +506,13 @@ def linearisation_bound_nb(ux, uy, dux, duy, work, params, jbound):  # pragma: n
     return ex, ey
 
 
-@njit(cache=True)
-def contact_nb(ux, uy, vx, vy, cos_phi, sin_phi, depth, params, out):  # pragma: no cover
-    """Fill ``out`` (float64[N_OUT]) from the relative displacement and velocity."""
-    z = int(params[P_Z])
-    k = params[P_K]
-    n = params[P_N]
-    gap = params[P_GAP]
-    fx = 0.0
-    fy = 0.0
-    kxx = 0.0
-    kxy = 0.0
-    kyy = 0.0
-    nl = 0
-    for j in range(z):
-        c = cos_phi[j]
-        s = sin_phi[j]
-        delta = ux * c + uy * s - gap - depth[j]
-        if delta > 0.0:
-            dn1 = math.sqrt(delta) if n == 1.5 else delta ** (n - 1.0)
-            q = k * dn1 * delta
-            kq = n * k * dn1
-            fx -= q * c
-            fy -= q * s
-            kxx += kq * c * c
-            kxy += kq * c * s
-            kyy += kq * s * s
-            nl += 1
-    cb = params[P_DAMP]
-    out[OUT_FX] = fx - cb * vx
-    out[OUT_FY] = fy - cb * vy
-    out[OUT_KXX] = kxx
-    out[OUT_KXY] = kxy
-    out[OUT_KYY] = kyy
-    out[OUT_NLOADED] = nl
+#: the bearing force and tangent from the elements' state in ``work`` (rows ``W_COS``,
+#: ``W_SIN``, ``W_DEPTH``, filled by :func:`element_state_nb` or :func:`activate_nb`)
+contact_nb = forces_nb
 
 
 @njit(cache=True)
 def bearing_force_nb(theta, ux, uy, vx, vy, params, jitter, work, out):  # pragma: no cover
-    """Both steps at once; ``work`` is float64[3, Z] scratch (cos, sin, depth)."""
-    element_state_nb(theta, params, jitter, work[0], work[1], work[2])
-    contact_nb(ux, uy, vx, vy, work[0], work[1], work[2], params, out)
+    """Both steps at once; ``work`` from :func:`new_work`."""
+    element_state_nb(theta, params, jitter, work)
+    forces_nb(ux, uy, vx, vy, work, params, out)

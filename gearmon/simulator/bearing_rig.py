@@ -170,7 +170,7 @@ def _solve4(a, b):  # pragma: no cover - compiled
 @njit(cache=True)
 def _rig_nb(theta, h, ms, mh, kh, ch, fy, params, jitter, q0, q, acc, iters):  # pragma: no cover
     z = int(params[bk.P_Z])
-    work = np.empty((3, z))
+    work = bk.new_work(z)
     out = np.empty(bk.N_OUT)
     mass = np.array([ms, ms, mh, mh])
     cb = params[bk.P_DAMP]
@@ -181,8 +181,8 @@ def _rig_nb(theta, h, ms, mh, kh, ch, fy, params, jitter, q0, q, acc, iters):  #
     jac = np.empty((4, 4))
     r = np.empty(4)
     # consistent initial acceleration from the equations of motion (v = 0)
-    bk.element_state_nb(theta[0], params, jitter, work[0], work[1], work[2])
-    bk.contact_nb(qn[0] - qn[2], qn[1] - qn[3], 0.0, 0.0, work[0], work[1], work[2], params, out)
+    bk.element_state_nb(theta[0], params, jitter, work)
+    bk.contact_nb(qn[0] - qn[2], qn[1] - qn[3], 0.0, 0.0, work, params, out)
     an[0] = (out[bk.OUT_FX] + f_ext[0]) / ms
     an[1] = (out[bk.OUT_FY] + f_ext[1]) / ms
     an[2] = (-out[bk.OUT_FX] - kh * qn[2]) / mh
@@ -191,7 +191,7 @@ def _rig_nb(theta, h, ms, mh, kh, ch, fy, params, jitter, q0, q, acc, iters):  #
     acc[0, 0] = an[2]
     acc[0, 1] = an[3]
     for i in range(1, theta.size):
-        bk.element_state_nb(theta[i], params, jitter, work[0], work[1], work[2])
+        bk.element_state_nb(theta[i], params, jitter, work)
         x = qn + h * vn + 0.5 * h * h * an  # predictor: a_{n+1} = a_n
         converged = False
         for it in range(50):
@@ -199,7 +199,7 @@ def _rig_nb(theta, h, ms, mh, kh, ch, fy, params, jitter, q0, q, acc, iters):  #
             v1 = 2.0 / h * (x - qn) - vn
             bk.contact_nb(
                 x[0] - x[2], x[1] - x[3], v1[0] - v1[2], v1[1] - v1[3],
-                work[0], work[1], work[2], params, out,
+                work, params, out,
             )  # fmt: skip
             fb0 = out[bk.OUT_FX]
             fb1 = out[bk.OUT_FY]

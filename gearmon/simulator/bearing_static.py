@@ -268,14 +268,14 @@ def quasi_static_response(
 def _quasi_static_nb(theta, fx, fy, params, jitter, ux, uy, u_out, nl_out):  # pragma: no cover
     """Newton at each angle with the compiled kernel (the pattern a Newmark loop follows)."""
     z = int(params[bk.P_Z])
-    work = np.empty((3, z))
+    work = bk.new_work(z)
     out = np.empty(bk.N_OUT)
     scale = math.hypot(fx, fy)
     for i in range(theta.size):
-        bk.element_state_nb(theta[i], params, jitter, work[0], work[1], work[2])
+        bk.element_state_nb(theta[i], params, jitter, work)
         converged = False
         for _ in range(100):
-            bk.contact_nb(ux, uy, 0.0, 0.0, work[0], work[1], work[2], params, out)
+            bk.contact_nb(ux, uy, 0.0, 0.0, work, params, out)
             rx = out[0] + fx
             ry = out[1] + fy
             if math.hypot(rx, ry) <= 1e-11 * scale:

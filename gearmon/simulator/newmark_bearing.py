@@ -183,12 +183,7 @@ def _kernel(
     nsel = select.size
     b = backlash
     z_el = int(params[bk.P_Z])
-    wc = np.empty(z_el)  # separate arrays, not views of one: no reference counting per call
-    ws = np.empty(z_el)
-    wd = np.empty(z_el)
-    work = np.zeros((bk.N_WORK, z_el))  # element states (bearing_kernel.new_work)
-    for jj in range(z_el):
-        work[bk.W_HI, jj] = -1.0
+    work = bk.new_work(z_el)  # element states
     bout = np.empty(bk.N_OUT)
     cb = params[bk.P_DAMP]
     gx, gy, hx, hy = index[0], index[1], index[2], index[3]
@@ -258,7 +253,7 @@ def _kernel(
     dmat = np.zeros((3, 3))
     for i in range(nsteps + 1):
         if i == 0 or k_right[i] != k_left[i] or c_right[i] != c_left[i]:
-            bk.element_state_nb(theta_b[i], params, jitter, wc, ws, wd)
+            bk.element_state_nb(theta_b[i], params, jitter, work)
             dq = 0.0
             dqd = 0.0
             for r in range(n):
@@ -267,7 +262,7 @@ def _kernel(
             gval, _sl = _g(dq - e[i], b)
             fm = k_right[i] * gval + c_right[i] * (dqd - e_dot[i])
             bk.contact_nb(q[gx] - q[hx], q[gy] - q[hy], qd[gx] - qd[hx], qd[gy] - qd[hy],
-                          wc, ws, wd, params, bout)  # fmt: skip
+                          work, params, bout)  # fmt: skip
             for r in range(n):
                 s = -v[r] * fm
                 for jj in range(m):
