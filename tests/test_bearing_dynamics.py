@@ -107,11 +107,12 @@ def test_no_bearing_is_unchanged():
 
 
 def test_compiled_matches_numpy_reference():
-    """The compiled Newton/Woodbury kernel equals the dense numpy Newton to ~1e-9.
+    """The compiled Newton/Woodbury kernel equals the dense numpy Newton to its Newton tolerance.
 
     The compiled kernel accepts a step once the bound on its linearisation error is below
     NEWTON_RTOL_FAST = 1e-8 of the step's accelerations (one iteration in ~90 % of the steps); the
-    reference iterates the full system to 1e-11. Measured: 5.6e-10 of the largest value.
+    reference iterates the full system to 1e-11. Measured (of the largest value): housing
+    displacement 1.8e-9, DTE 5.6e-10, mesh force 4.8e-10; asserted: NEWTON_RTOL_FAST.
     """
     from gearmon.simulator import newmark_bearing as nb
 
@@ -120,7 +121,7 @@ def test_compiled_matches_numpy_reference():
     fast = run_plan(plan)
     ref = run_plan(plan, reference=True)
     for a, b in ((fast.values, ref.values), (fast.dte, ref.dte), (fast.mesh_force, ref.mesh_force)):
-        assert_allclose(a, b, rtol=0, atol=200 * nb.NEWTON_RTOL_FAST * np.max(np.abs(b)) * 1e-3)
+        assert_allclose(a, b, rtol=0, atol=nb.NEWTON_RTOL_FAST * np.max(np.abs(b)))
     assert np.mean(fast.newton_iterations) < np.mean(ref.newton_iterations)
     assert np.max(fast.newton_iterations) <= 4
 

@@ -80,8 +80,8 @@ def test_compiled_matches_numpy_reference(gear):
     """Compiled kernel (forced non-uniform step with the shaft increment) == dense numpy Newton.
 
     Tolerance as in test_bearing_dynamics.test_compiled_matches_numpy_reference (the compiled
-    step is accepted at NEWTON_RTOL_FAST = 1e-8, the reference iterates to 1e-11): 2e-9 of the
-    largest value. Measured 7.2e-11 (pinion: shaft to the journal), 4.0e-10 (bearing on the gear).
+    step is accepted at NEWTON_RTOL_FAST = 1e-8, the reference iterates to 1e-11): the Newton
+    tolerance of the largest value. Measured 7.2e-11 (pinion: shaft to the journal), 4.0e-10 (bearing on the gear).
     """
     plan = plan_run(compound(0.5, gear=gear, duration=0.006, settling=0.002))
     assert (plan.problem.bearing.dk_journal, "pinion_journal_x" in plan.model.dof) == (
@@ -90,7 +90,7 @@ def test_compiled_matches_numpy_reference(gear):
     fast = run_plan(plan)
     ref = run_plan(plan, reference=True)
     for a, b in ((fast.values, ref.values), (fast.dte, ref.dte), (fast.mesh_force, ref.mesh_force)):
-        assert_allclose(a, b, rtol=0, atol=200 * NEWTON_RTOL_FAST * np.max(np.abs(b)) * 1e-3)
+        assert_allclose(a, b, rtol=0, atol=NEWTON_RTOL_FAST * np.max(np.abs(b)))
 
 
 @pytest.mark.parametrize("gear", ["pinion", "gear"])
