@@ -50,21 +50,32 @@ def main(repeats: int = 15) -> int:
     for _ in range(repeats):  # interleaved: both see the same machine load
         for wb, sc in scs.items():
             times[wb].append(_time(lambda sc=sc: simulate(sc), 1))
+    from gearmon.simulator import newmark_numba
+
+    plans = {wb: plan_run(scs[wb]) for wb in scs}
+    kern = {wb: [] for wb in scs}
+    for _ in range(repeats):  # the integration alone (the rest of a record is shared work)
+        for wb, pl in plans.items():
+            c0 = time.process_time()
+            newmark_numba.integrate(pl.problem, h_uniform=1.0 / pl.fs_internal)
+            kern[wb].append(time.process_time() - c0)
     for label, wb in cases:
-        plan = plan_run(scs[wb])
+        plan = plans[wb]
         cpu = [t[0] for t in times[wb]]
         cpu_best, cpu_med, wall = min(cpu), statistics.median(cpu), min(t[2] for t in times[wb])
         best[wb] = cpu_best
         it = recs[wb].metadata["bearing"]["newton_iterations_mean"] if wb else float("nan")
         rows.append((label, plan.problem.t.size - 1, plan.problem.mass.size, it, cpu_best,
-                     cpu_med, wall))  # fmt: skip
+                     cpu_med, wall, min(kern[wb])))  # fmt: skip
     print(f"{'record (1 s at 20 kHz)':24s} {'steps':>8s} {'DOF':>4s} {'Newton/step':>11s} "
-          f"{'cpu best [ms]':>13s} {'cpu median':>11s} {'wall best':>10s}")  # fmt: skip
-    for label, steps, ndof, it, cb, cm, w in rows:
+          f"{'cpu best [ms]':>13s} {'cpu median':>11s} {'wall best':>10s} "
+          f"{'integration':>11s}")  # fmt: skip
+    for label, steps, ndof, it, cb, cm, w, kb in rows:
         print(f"{label:24s} {steps:8d} {ndof:4d} {it:11.2f} {cb * 1e3:13.1f} {cm * 1e3:11.1f} "
-              f"{w * 1e3:10.1f}")  # fmt: skip
+              f"{w * 1e3:10.1f} {kb * 1e3:11.1f}")  # fmt: skip
     ratio = best[True] / best[False]
     print(f"bearing / linear (cpu best): {ratio:.2f} (target <= 3)")
+    print(f"integration alone, bearing / linear: {min(kern[True]) / min(kern[False]):.2f}")
     return 0
 
 
