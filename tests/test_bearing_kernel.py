@@ -119,6 +119,33 @@ def test_linearisation_bound_holds(theta, ux, uy, scale, ang, location, roller):
     assert abs(out_b[bk.OUT_FY] - lin_y) <= ey + tol
 
 
+def test_force_error_to_z_mapping_bound():
+    """The dynamics kernel maps a force-error bound e to z by |dz_a| <= sqrt(G_aa e^T G e).
+
+    A force error e moves z = U^T a by (G^-1 + D)^-1 e with G = U^T A0^-1 U (SPD) and D the
+    secant of the forces (PSD, the Hertz potential being convex); A = (G^-1 + D)^-1 <= G and
+    Cauchy-Schwarz in A give the bound. Checked on random SPD G, PSD D (including stiff and
+    ill-conditioned ones) and errors in the bearing components; the naive max_a sum_c |G_ac| |e_c|
+    fails on some of them (reviewer's counterexample, factor 2.6).
+    """
+    gen = np.random.default_rng(5)
+    worst, naive_fails = 0.0, 0
+    for _ in range(4000):
+        a = gen.normal(size=(3, 3)) * gen.lognormal(0, 2, 3)
+        g = a @ a.T + 1e-6 * np.eye(3)
+        b = gen.normal(size=(3, 3)) * gen.lognormal(0, 3, 3)
+        d = b @ b.T
+        d[0, 1:] = d[1:, 0] = 0.0  # the mesh column is decoupled from the bearing's in D
+        e = np.array([0.0, *gen.normal(size=2)])
+        dz = np.linalg.solve(np.linalg.inv(g) + d, e)
+        bound = math.sqrt(np.max(np.diag(g)) * (e @ g @ e))
+        worst = max(worst, np.max(np.abs(dz)) / bound)
+        naive = np.max(np.abs(g[:, 1]) * abs(e[1]) + np.abs(g[:, 2]) * abs(e[2]))
+        naive_fails += np.max(np.abs(dz)) > naive * (1 + 1e-9)
+    assert worst <= 1.0 + 1e-9
+    assert naive_fails > 0
+
+
 def test_linearisation_bound_is_tight_enough_to_use():
     """For a step of 1e-11 m in the load zone the bound is < 1e-9 of the load: the dynamics
     kernel accepts most steps after one Newton iteration on it."""

@@ -72,8 +72,10 @@ from gearmon.simulator.newmark_bearing_reference import (
 
 jit_cache.guard(__file__, bk.__file__)  # kernels here call bearing_kernel's compiled functions
 
-#: the compiled loop accepts a step once its Newton update (or the bound on the linearisation
-#: error of its last update) is below NEWTON_RTOL_FAST |z| + NEWTON_ATOL
+#: the compiled loop accepts a step once its Newton update, or the rigorous bound on the change
+#: of z that the linearisation error of its last update can cause, is below
+#: NEWTON_RTOL_FAST |z| + NEWTON_ATOL [m/s^2]; the forces are then the linearised ones, so an
+#: accepted step may keep an error up to that tolerance (the dense reference iterates to 1e-11)
 NEWTON_RTOL_FAST = 1e-8
 #: steps between exact cos/sin of the cage angle (incremental rotation in between)
 ROTATE_ANCHOR = 64
@@ -126,6 +128,16 @@ def _solve3(a, r, x):  # pragma: no cover - compiled
     x[0] = (c00 * r[0] + c10 * r[1] + c20 * r[2]) * inv
     x[1] = (c01 * r[0] + c11 * r[1] + c21 * r[2]) * inv
     x[2] = (c02 * r[0] + c12 * r[1] + c22 * r[2]) * inv
+
+
+@njit(cache=True)
+def _region(delta, b):  # pragma: no cover - compiled
+    """Backlash region of the mesh deflection: +1 drive flank, 0 separated, -1 back flank."""
+    if b <= 0.0 or delta > b:
+        return 1
+    if delta < -b:
+        return -1
+    return 0
 
 
 @njit(cache=True)
@@ -216,11 +228,7 @@ def _kernel(
         c0d[r] = c0[r, r]
         k0d[r] = k0[r, r]
         a0d[r] = a0inv[r, r]
-    gx_uni = 0.0  # |G| over the bearing columns on uniform steps
-    gy_uni = 0.0
-    for a_ in range(3):
-        gx_uni = max(gx_uni, abs(g_uni[a_, 1]))
-        gy_uni = max(gy_uni, abs(g_uni[a_, 2]))
+    gdiag_uni = max(g_uni[0, 0], g_uni[1, 1], g_uni[2, 2])  # max_a G_aa, uniform steps
     q = q0.copy()
     qd = qd0.copy()
     qdd = np.zeros(n)
@@ -401,18 +409,12 @@ def _kernel(
                 zz[cc] = acc[cc]
             zprev2[cc] = zprev[cc]
             zprev[cc] = acc[cc]
-        gx_norm = gx_uni  # |G| over the bearing columns, for the linearisation-error test
-        gy_norm = gy_uni
-        if not use_uni:
-            gx_norm = 0.0
-            gy_norm = 0.0
-            for a_ in range(3):
-                gx_norm = max(gx_norm, abs(gmm[a_, 1]))
-                gy_norm = max(gy_norm, abs(gmm[a_, 2]))
+        gdiag = gdiag_uni if use_uni else max(gmm[0, 0], gmm[1, 1], gmm[2, 2])
         done = False
         nit = 0
         for _it in range(MAX_NEWTON):
             gval, slope = _g(uq[0] + hh * zz[0] - e[j], b)
+            region = _region(uq[0] + hh * zz[0] - e[j], b)
             phi[0] = k * gval + c * (uv[0] + hc * zz[0] - e_dot[j])
             ux = uq[1] + hh * zz[1]
             uyy = uq[2] + hh * zz[2]
@@ -448,12 +450,15 @@ def _kernel(
             nit += 1
             tol = NEWTON_RTOL_FAST * big + NEWTON_ATOL
             accept = step <= tol
-            if not accept and (b <= 0.0 or _g(uq[0] + hh * zz[0] - e[j], b)[1] == slope):
-                # the mesh force is linear over this update: bound the bearing's linearisation
-                # error (Hertz remainder, bearing_kernel.linearisation_bound_nb) through G
+            if not accept and _region(uq[0] + hh * zz[0] - e[j], b) == region:
+                # the mesh force is linear over this update (same backlash region): bound the
+                # bearing's linearisation error e (bearing_kernel.linearisation_bound_nb). It
+                # moves z by (G^-1 + D)^-1 e, D the (PSD) secant; with A = (G^-1 + D)^-1 <= G,
+                # Cauchy-Schwarz in A gives |dz_a| <= sqrt(G_aa) sqrt(e^T G e)
                 ex, ey = bk.linearisation_bound_nb(ux, uyy, -hh * dz[1], -hh * dz[2], work, params,
                                                    jbound)  # fmt: skip
-                accept = gx_norm * ex + gy_norm * ey <= tol
+                ege = gmm[1, 1] * ex * ex + 2.0 * abs(gmm[1, 2]) * ex * ey + gmm[2, 2] * ey * ey
+                accept = gdiag * ege <= tol * tol
             if accept:
                 # forces at the final z, linearised about the last iterate
                 phi[0] -= d0 * dz[0]
