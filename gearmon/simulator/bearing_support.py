@@ -1,4 +1,4 @@
-"""A nonlinear rolling bearing in place of one gear's linear support, with its housing mode.
+"""A nonlinear rolling bearing in place of a gear's linear support, with its housing mode.
 
 :func:`bearing_model` turns the lumped gear model (:mod:`gearmon.simulator.model`) into the model
 with a bearing: the chosen gear loses its x/y support spring and damper, two housing DOFs
@@ -8,6 +8,10 @@ with a bearing: the chosen gear loses its x/y support spring and damper, two hou
 (Sawalhi & Randall 2008, part I). The x translation of that gear is then coupled to y through the
 bearing. The static bearing load is the mean mesh force ``T_L / r_b2`` along the line of action:
 on the pinion along -y (270 deg), on the gear along +y (90 deg).
+
+:func:`bearing_models` does this for a bearing on each gear (four housing DOFs, the pinion's
+first); each bearing keeps its own kernel arrays and jitter stream (:func:`jitter_rng`: the
+pinion's child 1, as a single bearing, the gear's child 2).
 
 A linearised twin (the bearing as its tangent radial stiffness at the operating load, in x and y,
 and its damping) gives the natural frequencies, the settling time and the start of the static
@@ -38,11 +42,24 @@ from gearmon.simulator.model import GearModel
 
 #: spawn key of the jitter stream under ``[sensor] seed`` (the noise uses the root stream)
 JITTER_STREAM = 1
+#: spawn key of the gear's bearing when both gears have one (the pinion's keeps JITTER_STREAM)
+SECOND_JITTER_STREAM = 2
 
 
-def jitter_rng(seed: int) -> np.random.Generator:
-    """Generator of the element jitter: child ``JITTER_STREAM`` of ``SeedSequence(seed)``."""
-    return np.random.default_rng(np.random.SeedSequence(int(seed)).spawn(JITTER_STREAM + 1)[-1])
+def jitter_rng(seed: int, stream: int = JITTER_STREAM) -> np.random.Generator:
+    """Generator of the element jitter: child ``stream`` of ``SeedSequence(seed)``.
+
+    A single bearing (on either gear) uses child ``JITTER_STREAM`` = 1; with a bearing on both
+    gears the pinion's uses child 1 and the gear's child ``SECOND_JITTER_STREAM`` = 2. Child
+    ``k`` of a SeedSequence depends on ``k`` only (``spawn(2)[1]`` is ``spawn(3)[1]``).
+    """
+    return np.random.default_rng(np.random.SeedSequence(int(seed)).spawn(stream + 1)[stream])
+
+
+def jitter_stream(gear: int, n_bearings: int) -> int:
+    """The spawn key of the jitter of the bearing on ``gear`` (0 pinion, 1 gear), see
+    :func:`jitter_rng`."""
+    return SECOND_JITTER_STREAM if n_bearings == 2 and gear == 1 else JITTER_STREAM
 
 
 @dataclass(frozen=True)
@@ -154,6 +171,99 @@ def bearing_model(
     return BearingModel(nonlinear, linear, ka, (gx, gy, hx, hy), g, radial, angle)
 
 
+def default_housing(bearings: tuple[Bearing, ...]) -> str | None:
+    """The gear whose housing the default sensor records (``None``: no bearing, ``pinion_y``).
+
+    One bearing: its gear. A bearing on each gear: the gear whose bearing has a defect; when both
+    or neither have one, the pinion's.
+    """
+    if not bearings:
+        return None
+    if len(bearings) == 1:
+        return bearings[0].gear
+    faulty = [b.gear for b in bearings if b.defect is not None]
+    return faulty[0] if len(faulty) == 1 else "pinion"
+
+
+def bearing_models(
+    model: GearModel,
+    bearings: tuple[Bearing, ...],
+    *,
+    load_torque: float,
+    shaft_angle_ends: tuple[float, ...],
+    rngs: tuple,
+) -> tuple[BearingModel, ...]:
+    """:func:`bearing_model` for one bearing, or for a bearing on each gear.
+
+    With two bearings both gears lose their x/y support and four housing DOFs are appended
+    (the pinion's housing first when ``bearings`` is ordered pinion first). Every returned
+    :class:`BearingModel` holds the same full ``model`` and ``linear`` (both bearings
+    linearised), and its own ``arrays`` and ``index`` into them. Each gear's bearing carries the
+    mean mesh force on that gear, ``T_L / r_b2`` along the line of action (equal and opposite on
+    the two gears, as the rigid-body statics of the model imply).
+
+    Parameters
+    ----------
+    model : GearModel
+        The linear-support model.
+    bearings : tuple of Bearing
+        One or two bearings on different gears.
+    load_torque : float
+        Mean load torque on the gear [N m].
+    shaft_angle_ends : tuple of float
+        Largest shaft angle of each bearing's gear [rad].
+    rngs : tuple
+        Jitter generator of each bearing.
+
+    Returns
+    -------
+    tuple of BearingModel
+
+    References
+    ----------
+    Sawalhi & Randall (2008), part I.
+    """
+    bms: list[BearingModel] = []
+    current = model
+    for brg, end, rng in zip(bearings, shaft_angle_ends, rngs, strict=True):
+        bm = bearing_model(current, brg, load_torque=load_torque, shaft_angle_end=end, rng=rng)
+        bms.append(bm)
+        current = bm.model
+    if len(bms) == 1:
+        return (bms[0],)
+    kl, cl = bms[-1].linear.k0.copy(), bms[-1].linear.c0.copy()
+    for bm in bms[:-1]:  # the earlier bearings' linearisation, on the final matrices
+        gx, gy, hx, hy = bm.index
+        for a, b in ((gx, hx), (gy, hy)):
+            for mat, val in ((kl, bm.arrays.radial_stiffness), (cl, bm.arrays.damping)):
+                mat[a, a] += val
+                mat[b, b] += val
+                mat[a, b] -= val
+                mat[b, a] -= val
+    linear = dataclasses.replace(current, k0=kl, c0=cl)
+    return tuple(dataclasses.replace(bm, model=current, linear=linear) for bm in bms)
+
+
+def both_gears(
+    model: GearModel,
+    bearings: tuple[Bearing, Bearing],
+    *,
+    load_torque: float,
+    pinion_angle_end: float,
+    seed: int,
+) -> tuple[BearingModel, BearingModel]:
+    """:func:`bearing_models` for the pinion's and the gear's bearing of a run.
+
+    ``pinion_angle_end`` [rad] is the largest pinion angle (the gear's is ``ratio`` times it);
+    the jitter streams are children 1 (pinion) and 2 (gear) of ``SeedSequence(seed)``.
+    """
+    ends = (pinion_angle_end, model.ratio * pinion_angle_end)
+    rngs = tuple(jitter_rng(seed, jitter_stream(g, 2)) for g in (0, 1))
+    return bearing_models(
+        model, bearings, load_torque=load_torque, shaft_angle_ends=ends, rngs=rngs
+    )
+
+
 def with_journal(
     model: GearModel, *, gear: int, shaft_stiffness: float, journal_mass: float
 ) -> GearModel:
@@ -216,34 +326,47 @@ def with_journal(
 
 
 def static_state(
-    bm: BearingModel, k_mesh: float, load_torque: float, offset: float, theta0: float
+    bm: BearingModel | tuple[BearingModel, ...],
+    k_mesh: float,
+    load_torque: float,
+    offset: float,
+    theta0: float | tuple[float, ...],
 ) -> np.ndarray:
-    """Static equilibrium [m, rad] of the model with the nonlinear bearing (Newton).
+    """Static equilibrium [m, rad] of the model with the nonlinear bearing(s) (Newton).
 
     The mesh is a spring ``k_mesh`` [N/m] carrying ``offset`` [m] (as in
-    :meth:`GearModel.static_state`); the cage is at shaft angle ``theta0`` [rad].
+    :meth:`GearModel.static_state`); each cage is at its shaft angle ``theta0`` [rad] (one per
+    bearing when ``bm`` is a tuple from :func:`bearing_models`).
     """
-    m = bm.model
-    gx, gy, hx, hy = bm.index
-    pb = np.zeros((m.n, 2))
-    pb[gx, 0], pb[hx, 0], pb[gy, 1], pb[hy, 1] = 1.0, -1.0, 1.0, -1.0
-    _, cs, sn, dep = bk.element_state(theta0, bm.arrays.params, bm.arrays.jitter)
+    bms = bm if isinstance(bm, tuple) else (bm,)
+    thetas = theta0 if isinstance(theta0, tuple) else (theta0,)
+    m = bms[0].model
+    pbs, states = [], []
+    for b_, th in zip(bms, thetas, strict=True):
+        gx, gy, hx, hy = b_.index
+        pb = np.zeros((m.n, 2))
+        pb[gx, 0], pb[hx, 0], pb[gy, 1], pb[hy, 1] = 1.0, -1.0, 1.0, -1.0
+        pbs.append(pb)
+        states.append(bk.element_state(th, b_.arrays.params, b_.arrays.jitter)[1:])
     f_ext = load_torque * m.force_basis[0] + k_mesh * offset * m.v
     kk = m.stiffness(k_mesh)
-    q = bm.linear.static_state(k_mesh, load_torque, offset=offset)
+    q = bms[0].linear.static_state(k_mesh, load_torque, offset=offset)
     scale = max(abs(load_torque) / m.rb[1], 1.0)
+    # no step may move a bearing by more than its clearance plus 1 um (Hertz is stiff)
+    lim = min(b_.arrays.params[bk.P_GAP] for b_ in bms) + 1e-6
     for _ in range(100):
-        u = pb.T @ q
-        out = bk.contact(u[0], u[1], 0.0, 0.0, cs, sn, dep, bm.arrays.params)
-        r = kk @ q - f_ext - pb @ out[[bk.OUT_FX, bk.OUT_FY]]
+        r = kk @ q - f_ext
+        jac = kk
+        for b_, pb, st in zip(bms, pbs, states, strict=True):
+            u = pb.T @ q
+            out = bk.contact(u[0], u[1], 0.0, 0.0, *st, b_.arrays.params)
+            r = r - pb @ out[[bk.OUT_FX, bk.OUT_FY]]
+            kt = np.array([[out[bk.OUT_KXX], out[bk.OUT_KXY]], [out[bk.OUT_KXY], out[bk.OUT_KYY]]])
+            jac = jac + pb @ kt @ pb.T
         if np.max(np.abs(r)) <= 1e-9 * scale:
             return q
-        kt = np.array([[out[bk.OUT_KXX], out[bk.OUT_KXY]], [out[bk.OUT_KXY], out[bk.OUT_KYY]]])
-        jac = kk + pb @ kt @ pb.T
         dq = np.linalg.solve(jac, r)
-        # no step may move the bearing by more than its clearance plus 1 um (Hertz is stiff)
-        lim = bm.arrays.params[bk.P_GAP] + 1e-6
-        du = np.max(np.abs(pb.T @ dq))
+        du = max(np.max(np.abs(pb.T @ dq)) for pb in pbs)
         q = q - dq * (min(1.0, lim / du) if du > 0 else 1.0)
     raise SimulationError(
         f"static equilibrium with the bearing did not converge (residual "

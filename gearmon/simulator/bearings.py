@@ -321,6 +321,50 @@ class Bearing:
         return 2.0 * self.housing_damping_ratio * self.housing_mass_kg * w
 
 
+def bearing_tuple(value: Any, *, where: str = "[[bearing]]") -> tuple[Bearing, ...]:
+    """The bearings of a scenario's ``bearing`` section, the pinion's first.
+
+    Parameters
+    ----------
+    value : Bearing, sequence of Bearing or None
+        What the ``[bearing]`` table (one bearing) or the ``[[bearing]]`` array of tables (one or
+        two) gives.
+    where : str
+        How to name the tables in messages.
+
+    Returns
+    -------
+    tuple of Bearing
+        Empty, one bearing, or the pinion's and the gear's.
+
+    Raises
+    ------
+    ScenarioError
+        Two bearings on the same gear, or more than two.
+
+    Examples
+    --------
+    >>> [b.gear for b in bearing_tuple([Bearing(gear="gear"), Bearing(gear="pinion")])]
+    ['pinion', 'gear']
+    """
+    from gearmon.errors import ScenarioError
+
+    if value is None:
+        return ()
+    items = (value,) if isinstance(value, Bearing) else tuple(value)
+    seen: dict[str, int] = {}
+    for i, brg in enumerate(items):
+        if not isinstance(brg, Bearing):
+            raise ScenarioError(f"{where} #{i + 1} must be a bearing table, got {brg!r}")
+        if brg.gear in seen:
+            raise ScenarioError(
+                f"{where} #{i + 1} gear must differ from {where} #{seen[brg.gear] + 1}'s "
+                f"(one bearing per gear), got {brg.gear!r}"
+            )
+        seen[brg.gear] = i
+    return tuple(sorted(items, key=lambda b: b.gear != "pinion"))
+
+
 @dataclass(frozen=True)
 class KernelArrays:
     """The float arrays the bearing kernels read (see :mod:`gearmon.simulator.bearing_kernel`).

@@ -37,7 +37,8 @@ LOCATIONS: dict[str, tuple[int, str]] = {
     "gear_x": (3, "linear"),
     "gear_y": (4, "linear"),
     "gear_rotation": (5, "angular"),
-    # housing (y, along the line of action) at the bearing of that gear: needs a [bearing]
+    # housing (y, along the line of action) at the bearing of that gear: needs a [bearing] on it
+    # (the housing DOFs follow the six above; the model's DOF names locate them)
     "pinion_housing": (6, "linear"),
     "gear_housing": (6, "linear"),
 }
@@ -145,7 +146,8 @@ class Sensor:
     location : str or None
         One of :data:`LOCATIONS`; default (``None``) ``pinion_y`` (y along the line of action), or
         ``<gear>_housing`` (the housing acceleration at the bearing) when a ``[bearing]`` is
-        present.
+        present; with a bearing on each gear (``[[bearing]]``) the housing of the one with a
+        defect, the pinion's when both or neither have one.
     noise_snr_db : float, optional
         Additive Gaussian noise with 10 log10(var(signal) / var(noise)) = noise_snr_db.
     seed : int

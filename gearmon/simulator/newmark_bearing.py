@@ -32,6 +32,11 @@ bearing record at most 3x a linear-support one):
   take one contact evaluation and one 3 x 3 solve;
 - with diagonal ``C0`` and ``K0`` the uniform step's ``A0^-1`` is applied as a diagonal.
 
+With a bearing on each gear (``p.bearing`` a tuple of two couplings) :func:`integrate` hands the
+problem to :mod:`gearmon.simulator.newmark_two_bearings`, the same method with r = 1 + 2 n_b = 5
+unknowns; this 3-unknown kernel stays specialised (Cramer's rule, no loop over bearings), so the
+common single-bearing case keeps its speed.
+
 :func:`gearmon.simulator.newmark_bearing_reference.integrate_reference` solves the same steps with
 dense full-size Newton iterations and the numpy bearing functions (the reference the tests compare
 the compiled loop with).
@@ -55,6 +60,7 @@ Chopra, A. K. (2017). Dynamics of Structures, 5th ed., sec. 5.4 and 16.3.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -67,6 +73,7 @@ from gearmon.simulator.newmark_bearing_reference import (
     MAX_NEWTON,
     NEWTON_ATOL,
     BearingCoupling,
+    couplings,
     integrate_reference,
 )
 
@@ -508,6 +515,13 @@ def integrate(
     ----------
     Newmark (1959); Woodbury (1950), see the module docstring.
     """
+    if isinstance(p.bearing, tuple | list):  # a bearing on each gear: the 5-unknown kernel
+        from gearmon.simulator import newmark_two_bearings
+
+        if len(p.bearing) == 2:
+            return newmark_two_bearings.integrate(p, h_uniform=h_uniform, out=out)
+        (bc,) = p.bearing
+        p = dataclasses.replace(p, bearing=bc)
     if h_uniform is None:
         h_uniform = float(np.median(np.diff(p.t)))
     a0 = np.diag(p.mass) + 0.5 * h_uniform * p.c0 + 0.25 * h_uniform**2 * p.k0
@@ -549,15 +563,13 @@ def integrate(
 
 def _first_node(p: NewmarkProblem) -> NewmarkProblem:
     """The problem cut to its first node (writes the initial state the reference's way)."""
-    import dataclasses
-
     one = slice(0, 1)
-    bc = p.bearing
+    cut = tuple(dataclasses.replace(bc, theta=bc.theta[one]) for bc in couplings(p.bearing))
     return dataclasses.replace(
         p,
         t=p.t[one], k_left=p.k_left[one], k_right=p.k_right[one], c_left=p.c_left[one],
         c_right=p.c_right[one], e=p.e[one], e_dot=p.e_dot[one], force_coef=p.force_coef[one],
         out_index=np.zeros(1, dtype=np.int64), n_out=1,
         dk=None if p.dk is None else p.dk[one],
-        bearing=dataclasses.replace(bc, theta=bc.theta[one]),
+        bearing=cut if isinstance(p.bearing, tuple | list) else cut[0],
     )  # fmt: skip

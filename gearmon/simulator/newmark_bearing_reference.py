@@ -5,7 +5,9 @@ Newton/Woodbury kernel, with dense full-size Newton iterations on the whole stat
 bearing functions (:func:`gearmon.simulator.bearing_kernel.element_state`,
 :func:`gearmon.simulator.bearing_kernel.contact`): slow, simple, and the oracle the tests compare
 the compiled loop with. :class:`BearingCoupling` is the bearing part of a
-:class:`~gearmon.simulator.newmark.NewmarkProblem`.
+:class:`~gearmon.simulator.newmark.NewmarkProblem`: one coupling, or a tuple of two when both
+gears run on rolling bearings (``n_b = 2``; the nonlinear unknowns are then ``z = U^T a`` with
+``U = [v, p_x^(1), p_y^(1), p_x^(2), p_y^(2)]``, r = 1 + 2 n_b columns).
 
 References
 ----------
@@ -56,11 +58,21 @@ class BearingCoupling:
     dk_journal: bool = False
 
 
-def _u_matrix(n: int, v: np.ndarray, index: np.ndarray) -> np.ndarray:
-    u = np.zeros((n, 3))
+def couplings(
+    bearing: BearingCoupling | tuple[BearingCoupling, ...],
+) -> tuple[BearingCoupling, ...]:
+    """The bearing couplings of a problem as a tuple (one or two)."""
+    return tuple(bearing) if isinstance(bearing, tuple | list) else (bearing,)
+
+
+def _u_matrix(n: int, v: np.ndarray, indices: list[np.ndarray]) -> np.ndarray:
+    """``U = [v, p_x^(1), p_y^(1), ...]`` (n x (1 + 2 n_b))."""
+    u = np.zeros((n, 1 + 2 * len(indices)))
     u[:, 0] = v
-    gx, gy, hx, hy = (int(i) for i in index)
-    u[gx, 1], u[hx, 1], u[gy, 2], u[hy, 2] = 1.0, -1.0, 1.0, -1.0
+    for b_, index in enumerate(indices):
+        gx, gy, hx, hy = (int(i) for i in index)
+        cx, cy = 1 + 2 * b_, 2 + 2 * b_
+        u[gx, cx], u[hx, cx], u[gy, cy], u[hy, cy] = 1.0, -1.0, 1.0, -1.0
     return u
 
 
@@ -81,13 +93,14 @@ def integrate_reference(p: NewmarkProblem, *, h_uniform: float | None = None) ->
     ----------
     Newmark (1959); Chopra (2017), sec. 16.3.
     """
-    bc: BearingCoupling = p.bearing
+    bcs = couplings(p.bearing)
+    bc = bcs[0]  # the one a shaft crack's journal may belong to
     n = p.mass.size
     mmat = np.diag(p.mass)
     b = float(p.backlash)
-    cb = bc.params[bk.P_DAMP]
-    um = _u_matrix(n, p.v, bc.index)
+    um = _u_matrix(n, p.v, [c.index for c in bcs])
     pb = um[:, 1:]
+    nb2 = pb.shape[1]
     values = np.zeros((p.n_out, p.select.size))
     dte = np.zeros(p.n_out)
     force = np.zeros(p.n_out)
@@ -100,21 +113,39 @@ def integrate_reference(p: NewmarkProblem, *, h_uniform: float | None = None) ->
         d = p.dk[i]
         return pk @ np.array([[d[0], d[1]], [d[1], d[2]]]) @ pk.T
 
-    def state(i):
-        _, c, s, d = bk.element_state(float(bc.theta[i]), bc.params, bc.jitter)
-        return c, s, d
+    def state(i):  # per bearing: cos, sin, depth of its elements at its shaft's angle
+        out = []
+        for c_ in bcs:
+            _, c, s, d = bk.element_state(float(c_.theta[i]), c_.params, c_.jitter)
+            out.append((c, s, d))
+        return out
 
     def nonlinear(i, q, qd, k, c, st):
         g, region = backlash_g(p.v @ q - p.e[i], b)
         fm = k * g + c * (p.v @ qd - p.e_dot[i])
         u, ud = pb.T @ q, pb.T @ qd
-        out = bk.contact(u[0], u[1], ud[0], ud[1], *st, bc.params)
-        return fm, abs(region) if b > 0 else 1.0, out
+        outs = [
+            bk.contact(u[2 * j], u[2 * j + 1], ud[2 * j], ud[2 * j + 1], *st[j], c_.params)
+            for j, c_ in enumerate(bcs)
+        ]
+        return fm, abs(region) if b > 0 else 1.0, outs
+
+    def bearing_forces(outs):  # stacked (f_x, f_y) of every bearing
+        return np.concatenate([out[[bk.OUT_FX, bk.OUT_FY]] for out in outs])
+
+    def bearing_tangent(outs, hh, hc):  # block diagonal h^2/4 K_t + h/2 c_b I
+        d = np.zeros((nb2, nb2))
+        for j, out in enumerate(outs):
+            kt = np.array([[out[bk.OUT_KXX], out[bk.OUT_KXY]], [out[bk.OUT_KXY], out[bk.OUT_KYY]]])
+            d[2 * j : 2 * j + 2, 2 * j : 2 * j + 2] = hh * kt + hc * bcs[j].params[
+                bk.P_DAMP
+            ] * np.eye(2)
+        return d
 
     def accel(i, q, qd):
         f = p.force_coef[i] @ p.force_basis
-        fm, _, out = nonlinear(i, q, qd, p.k_right[i], p.c_right[i], state(i))
-        rhs = f - p.c0 @ qd - (p.k0 + kdk(i)) @ q - p.v * fm + pb @ out[[bk.OUT_FX, bk.OUT_FY]]
+        fm, _, outs = nonlinear(i, q, qd, p.k_right[i], p.c_right[i], state(i))
+        rhs = f - p.c0 @ qd - (p.k0 + kdk(i)) @ q - p.v * fm + pb @ bearing_forces(outs)
         return rhs / p.mass
 
     def record(i, q, qd, qdd, it):
@@ -151,12 +182,10 @@ def integrate_reference(p: NewmarkProblem, *, h_uniform: float | None = None) ->
         it = 0
         while it < MAX_NEWTON:
             it += 1
-            fm, slope, out = nonlinear(j, u_star + hh * a, v_star + hc * a, k, c, st)
-            fb = out[[bk.OUT_FX, bk.OUT_FY]]
-            r = a0 @ a - base + p.v * fm - pb @ fb
-            kt = np.array([[out[bk.OUT_KXX], out[bk.OUT_KXY]], [out[bk.OUT_KXY], out[bk.OUT_KYY]]])
+            fm, slope, outs = nonlinear(j, u_star + hh * a, v_star + hc * a, k, c, st)
+            r = a0 @ a - base + p.v * fm - pb @ bearing_forces(outs)
             jac = a0 + (k * slope * hh + c * hc) * np.outer(p.v, p.v)
-            jac += pb @ (hh * kt + hc * cb * np.eye(2)) @ pb.T
+            jac += pb @ bearing_tangent(outs, hh, hc) @ pb.T
             da = np.linalg.solve(jac, r)
             a = a - da
             if np.max(np.abs(um.T @ da)) <= NEWTON_RTOL * np.max(np.abs(um.T @ a)) + NEWTON_ATOL:

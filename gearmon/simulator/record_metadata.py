@@ -4,6 +4,12 @@ Every scenario parameter (defaults spelled out), the labels a dataset or classif
 (``condition``, ``faults``, ``load_kind``, crack gear, tooth, depth in percent and mm, angle and case,
 fluctuation amplitude and frequency, speed), the seed, the gearmon version, and what the run
 found (natural frequencies, settling time, internal rate, decimation).
+
+Bearings: ``bearings`` lists one dict per rolling bearing (the pinion's first; empty without
+one), each with the keys of the single-bearing ``bearing`` entry (gear, defect, loads,
+stiffness, damping, fault frequencies, jitter seed). ``bearing`` is ``None`` without a bearing,
+that same dict (plus the Newton iterations) with one, and with a bearing on each gear a summary
+``{"gear": "both", "count": 2, "newton_iterations_mean": ..., "newton_iterations_max": ...}``.
 """
 
 from __future__ import annotations
@@ -106,38 +112,20 @@ def metadata(scenario: Any, plan: Any) -> dict[str, Any]:
             params[name] = _dc.asdict(section(scenario, name) or default)
     shaft = section(scenario, "shaft_crack")
     m = plan.model
+    from gearmon.simulator.bearings import bearing_tuple
+
+    bearings = bearing_tuple(section(scenario, "bearing"))
+    bms = () if plan.bearing is None else plan.bearing
+    bms = bms if isinstance(bms, tuple) else (bms,)
+    listed = [
+        _bearing_entry(m, plan, sensor, brg, bm, len(bms))
+        for brg, bm in zip(bearings, bms, strict=True)
+    ]
     meta_bearing = None
-    if plan.bearing is not None:
-        bm = plan.bearing
-        brg = section(scenario, "bearing")
-        fr = plan.speed.omega0 / (2 * math.pi) * (1.0 if bm.gear == 0 else m.ratio)
-        fq = brg.frequencies()
-        journal = None  # the flexible pinion shaft of a [shaft_crack] between pinion and bearing
-        if "pinion_journal_x" in m.dof:
-            jx = m.index("pinion_journal_x")
-            journal = {
-                "mass_kg": float(m.mass[jx]),
-                "shaft_stiffness_n_m": float(-m.k0[m.index("pinion_x"), jx]),
-            }
-        meta_bearing = {
-            "gear": brg.gear,
-            "defect_location": None if brg.defect is None else brg.defect.location,
-            "radial_load_n": bm.radial_load,
-            "load_angle_deg": bm.load_angle_deg,
-            "radial_stiffness_n_m": bm.arrays.radial_stiffness,
-            "damping_ns_m": bm.arrays.damping,
-            "housing_stiffness_n_m": brg.housing_stiffness,
-            "housing_damping_ns_m": brg.housing_damping,
-            "shaft_frequency_hz": fr,
-            "bpfo_hz": fq.bpfo * fr,
-            "bpfi_hz": fq.bpfi * fr,
-            "bsf_hz": fq.bsf * fr,
-            "ftf_hz": fq.ftf * fr,
-            "journal": journal,
-            "jitter_seed": (
-                f"numpy SeedSequence({int(sensor.seed)}).spawn(2)[1] ([sensor] seed, child 1)"
-            ),
-        }
+    if len(listed) == 1:
+        meta_bearing = dict(listed[0])
+    elif len(listed) == 2:
+        meta_bearing = {"gear": "both", "count": 2}
     return {
         "scenario": str(getattr(scenario, "name", "scenario")),
         "condition": condition(scenario),
@@ -174,4 +162,44 @@ def metadata(scenario: Any, plan: Any) -> dict[str, Any]:
         },
         "parameters": params,
         "bearing": meta_bearing,
+        "bearings": listed,
     }
+
+
+def _bearing_entry(m: Any, plan: Any, sensor: Any, brg: Any, bm: Any, count: int) -> dict:
+    """The metadata of one bearing (``bm`` its BearingModel, ``count`` bearings in the model)."""
+    from gearmon.simulator.bearing_support import jitter_stream
+
+    stream = jitter_stream(bm.gear, count)
+    fr = plan.speed.omega0 / (2 * math.pi) * (1.0 if bm.gear == 0 else m.ratio)
+    fq = brg.frequencies()
+    journal = None  # the flexible pinion shaft of a [shaft_crack] between pinion and bearing
+    if "pinion_journal_x" in m.dof:
+        jx = m.index("pinion_journal_x")
+        journal = {
+            "mass_kg": float(m.mass[jx]),
+            "shaft_stiffness_n_m": float(-m.k0[m.index("pinion_x"), jx]),
+        }
+    entry = {
+        "gear": brg.gear,
+        "defect_location": None if brg.defect is None else brg.defect.location,
+        "radial_load_n": bm.radial_load,
+        "load_angle_deg": bm.load_angle_deg,
+        "radial_stiffness_n_m": bm.arrays.radial_stiffness,
+        "damping_ns_m": bm.arrays.damping,
+        "housing_stiffness_n_m": brg.housing_stiffness,
+        "housing_damping_ns_m": brg.housing_damping,
+        "shaft_frequency_hz": fr,
+        "bpfo_hz": fq.bpfo * fr,
+        "bpfi_hz": fq.bpfi * fr,
+        "bsf_hz": fq.bsf * fr,
+        "ftf_hz": fq.ftf * fr,
+        "journal": journal,
+        "jitter_seed": (
+            f"numpy SeedSequence({int(sensor.seed)}).spawn(2)[1] ([sensor] seed, child 1)"
+            if stream == 1
+            else f"numpy SeedSequence({int(sensor.seed)}).spawn({stream + 1})[{stream}] "
+            f"([sensor] seed, child {stream})"
+        ),
+    }
+    return entry

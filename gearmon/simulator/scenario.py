@@ -7,6 +7,7 @@ field names are exactly the table's keys, so the file and the Python API read th
     [stiffness]            -> StiffnessOptions(**table)
     [[crack]]              -> Crack(**table), zero or more
     [operation], [load], [sensor], [dynamics], ... -> the dynamics sections
+    [bearing] or [[bearing]] -> Bearing(**table), or a tuple of one or two (one per gear)
 
 Rules, the same for every table:
 
@@ -53,6 +54,9 @@ SECTION_TYPES: dict[str, tuple[str, str]] = {
 ARRAY_SECTION_TYPES: dict[str, tuple[str, str]] = {
     "crack": ("gearmon.simulator.cracks", "Crack"),
 }
+#: tables of SECTION_TYPES that may also be written as an array of tables, with at most this
+#: many entries: ``[[bearing]]`` puts a bearing on each gear (the section is then a tuple)
+TABLE_OR_ARRAY: dict[str, int] = {"bearing": 2}
 #: top-level keys that are not tables
 TOP_LEVEL_KEYS = ("base", "description", "name")
 
@@ -322,8 +326,13 @@ def scenario_from_dict(
         raise ScenarioError(f"{where}: missing table [gear_pair]")
     sections: dict[str, Any] = {}
     for key, spec in SECTION_TYPES.items():
-        if key in tables:
-            sections[key] = build_section(_class(spec), tables[key], f"[{key}]")
+        if key not in tables:
+            continue
+        value = tables[key]
+        if key in TABLE_OR_ARRAY and isinstance(value, list):
+            sections[key] = _build_array(key, _class(spec), value, TABLE_OR_ARRAY[key], where)
+        else:
+            sections[key] = build_section(_class(spec), value, f"[{key}]")
     stiffness = sections.pop("stiffness", None) or StiffnessOptions()
     gear_pair = sections.pop("gear_pair")
     arrays: dict[str, tuple[Any, ...]] = {}
@@ -348,6 +357,18 @@ def scenario_from_dict(
         path=path,
         description=str(tables.get("description", "")),
     )
+
+
+def _build_array(key: str, cls: type, items: list, most: int, where: str) -> tuple[Any, ...]:
+    """A ``[[key]]`` array of tables of a table type (``[[bearing]]``): 1 to ``most`` entries."""
+    if not 1 <= len(items) <= most:
+        raise ScenarioError(f"{where}: [[{key}]] must have 1 to {most} tables, got {len(items)}")
+    built = tuple(build_section(cls, item, f"[[{key}]] #{i + 1}") for i, item in enumerate(items))
+    if key == "bearing":
+        from gearmon.simulator.bearings import bearing_tuple
+
+        bearing_tuple(built)  # one per gear: raises naming the duplicate's gear key
+    return built
 
 
 def _check_cracks_fit(gear_pair: Any, cracks: tuple[Any, ...]) -> None:

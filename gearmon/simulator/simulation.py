@@ -22,6 +22,12 @@ housing period, and the step is a Newton iteration on the mesh and bearing force
 ``SeedSequence([sensor] seed)`` (the noise uses the root stream); the default sensor is then the
 housing acceleration at the bearing (``<gear>_housing``, along y).
 
+With ``[[bearing]]`` tables on both gears both x/y supports are replaced and four housing DOFs
+added; the pinion bearing's jitter keeps child 1 and the gear bearing's is child 2; the default
+sensor is the housing of the bearing with a defect (the pinion's when both or neither have one,
+:func:`gearmon.simulator.bearing_support.default_housing`); the step solves five nonlinear unknowns
+(:mod:`gearmon.simulator.newmark_two_bearings`). A ``[shaft_crack]`` with two bearings is refused.
+
 A ``[shaft_crack]`` (always in the pinion shaft) with the bearing on the pinion: the shaft becomes a
 spring between the pinion and a journal (two DOFs, 18/35 of the shaft's mass) that the bearing
 carries, the uncracked stiffness in the constant matrices and the breathing increment
@@ -148,7 +154,13 @@ class Plan:
     channel_units: tuple[str, ...]
     #: per channel: order of the finite difference of the selected displacement (0, 1, 2)
     differentiate: tuple[int, ...] = ()
-    bearing: Any = None  # BearingModel when the scenario has a [bearing]
+    #: BearingModel when the scenario has one bearing; a tuple of two (pinion's, gear's) with a
+    #: bearing on each gear
+    bearing: Any = None
+
+
+def _as_tuple(x: Any) -> tuple:
+    return x if isinstance(x, tuple) else (x,)
 
 
 def _channel_select(
@@ -226,7 +238,15 @@ def plan_run(
     load = _section(scenario, "load") or Load()
     shaft = _section(scenario, "shaft_crack")
     backlash = _section(scenario, "backlash")
-    bearing = _section(scenario, "bearing")
+    from gearmon.simulator.bearings import bearing_tuple
+
+    bearings = bearing_tuple(_section(scenario, "bearing"))
+    bearing = bearings[0] if len(bearings) == 1 else None  # the single-bearing path
+    if len(bearings) == 2 and shaft is not None:
+        raise ScenarioError(
+            "[shaft_crack] with a bearing on both gears is not supported; give one [bearing] "
+            "(or remove the [shaft_crack])"
+        )
     op.check_torques(pair.teeth)
     if tvms is None:
         tvms = scenario_tvms(scenario)
@@ -264,7 +284,15 @@ def plan_run(
             rng=jitter_rng(sensor.seed),
         )
         model = bm.model
-    linear = model if bm is None else bm.linear
+    elif bearings:  # a bearing on each gear (the pinion's first)
+        from gearmon.simulator.bearing_support import both_gears
+
+        w_max = max(op.speed_range_rpm) * 2 * math.pi / 60
+        end = w_max * (11.0 + sensor.duration_s)
+        bm = both_gears(model, bearings, load_torque=op.load_torque_nm, pinion_angle_end=end,
+                        seed=sensor.seed)  # fmt: skip
+        model = bm[0].model
+    linear = model if bm is None else (bm[0] if isinstance(bm, tuple) else bm).linear
     k_mean = tvms.mean()
     fn = linear.natural_frequencies(k_mean)
     t_settle = (
@@ -289,6 +317,7 @@ def plan_run(
         math.ceil(dyn.steps_per_mesh_period * f_mesh_max / fs - 1e-9),
         math.ceil(dyn.steps_per_mode_period * fn[-1] / fs - 1e-9),
         0 if bearing is None else math.ceil(10.0 * bearing.housing_frequency_hz / fs - 1e-9),
+        *(math.ceil(10.0 * brg.housing_frequency_hz / fs - 1e-9) for brg in bearings),
     )
     fs_int = factor * fs
     h = 1.0 / fs_int
@@ -372,16 +401,19 @@ def plan_run(
     theta_b = None
     if bm is None:
         q0 = model.static_state(k_mean, float(force_coef[0, 0]), offset=e[0] + b)
-    else:
+    else:  # each cage follows its own shaft
         from gearmon.simulator.bearing_support import static_state
 
-        theta_b = np.array(theta, dtype=float) * (1.0 if bm.gear == 0 else model.ratio)
-        q0 = static_state(bm, k_mean, float(force_coef[0, 0]), e[0] + b, float(theta_b[0]))
+        thetas = tuple(np.array(theta, dtype=float) * (1.0 if x.gear == 0 else model.ratio)
+                       for x in _as_tuple(bm))  # fmt: skip
+        theta_b = thetas if isinstance(bm, tuple) else thetas[0]
+        th0 = tuple(float(x[0]) for x in thetas) if isinstance(bm, tuple) else float(thetas[0][0])
+        q0 = static_state(bm, k_mean, float(force_coef[0, 0]), e[0] + b, th0)
     limit = max(1e3 * float(np.max(np.abs(q0))), 1e-3)
 
-    names, select, differentiate = _channel_select(
-        model, sensor, None if bearing is None else bearing.gear
-    )
+    from gearmon.simulator.bearing_support import default_housing
+
+    names, select, differentiate = _channel_select(model, sensor, default_housing(bearings))
     keep = np.arange(model.n)
     if dk is None and reduce:
         # DOFs with a diagonal support, no mesh coupling and no load (x1, x2 without a shaft
@@ -393,7 +425,7 @@ def plan_run(
             or np.any(model.force_basis[:, i] != 0.0)
             or np.any(np.delete(model.k0[i], i) != 0.0)
             or np.any(np.delete(model.c0[i], i) != 0.0)
-            or (bm is not None and i in bm.index)
+            or (bm is not None and any(i in b_.index for b_ in _as_tuple(bm)))
         ]
         if all(sel % model.n in free for sel in select):
             keep = np.array(free)
@@ -405,13 +437,18 @@ def plan_run(
         from gearmon.simulator.newmark_bearing_reference import BearingCoupling
 
         where = {int(d): j for j, d in enumerate(keep)}
-        coupling = BearingCoupling(
-            params=bm.arrays.params,
-            jitter=bm.arrays.jitter,
-            theta=theta_b,
-            index=np.array([where[i] for i in bm.index], dtype=np.int64),
-            dk_journal=on_journal,
+        coupling = tuple(
+            BearingCoupling(
+                params=b_.arrays.params,
+                jitter=b_.arrays.jitter,
+                theta=th,
+                index=np.array([where[i] for i in b_.index], dtype=np.int64),
+                dk_journal=on_journal,
+            )
+            for b_, th in zip(_as_tuple(bm), _as_tuple(theta_b), strict=True)
         )
+        if len(coupling) == 1:
+            coupling = coupling[0]
     problem = NewmarkProblem(
         t=t,
         mass=model.mass[keep],
