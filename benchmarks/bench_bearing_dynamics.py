@@ -5,7 +5,8 @@ end (seed pair, 1500 rpm, 250 N m, 20 kHz output, 1 s; TVMS cached), repeated af
 that loads or compiles the kernels, in the same run; CPU time of this process
 (``time.process_time``, per core) and wall time. Issue 4's target: the bearing record costs at most
 3x the linear-support one. Also printed: the integration steps, the DOFs integrated and the Newton
-iterations per step.
+iterations per step, and (no target) a record with a bearing on each gear (``[[bearing]]``, the
+outer-race defect in the gear's bearing, :mod:`gearmon.simulator.newmark_two_bearings`).
 """
 
 from __future__ import annotations
@@ -16,14 +17,18 @@ import time
 from types import SimpleNamespace
 
 
-def scenario(bearing: bool):
-    """Seed pair on linear supports, or with the issue's outer-race defect in the pinion bearing."""
+def scenario(bearing: bool | str):
+    """Seed pair on linear supports, or with the issue's outer-race defect in the pinion bearing
+    (``"two"``: a healthy pinion bearing and the defect in the gear's, at 90 deg)."""
     from benchmarks.bench_dynamics import seed_scenario
     from gearmon.simulator.bearings import Bearing
 
     sc = seed_scenario(1.0)
     brg = None
-    if bearing:
+    if bearing == "two":
+        d = {"location": "outer", "width_mm": 1.0, "depth_um": 20.0, "angle_deg": 90.0}
+        brg = (Bearing(gear="pinion"), Bearing(gear="gear", defect=d))
+    elif bearing:
         brg = Bearing(defect={"location": "outer", "width_mm": 1.0, "depth_um": 20.0})
     return SimpleNamespace(**{**vars(sc), "bearing": brg})
 
@@ -43,7 +48,11 @@ def main(repeats: int = 15) -> int:
 
     rows = []
     best = {}
-    cases = (("linear supports", False), ("bearing (outer race)", True))
+    cases = (
+        ("linear supports", False),
+        ("bearing (outer race)", True),
+        ("2 bearings (gear outer)", "two"),
+    )
     scs = {wb: scenario(wb) for _, wb in cases}
     recs = {wb: simulate(sc) for wb, sc in scs.items()}  # compile / load, fill the TVMS cache
     times = {wb: [] for wb in scs}
@@ -65,6 +74,7 @@ def main(repeats: int = 15) -> int:
               f"{w * 1e3:10.1f}")  # fmt: skip
     ratio = best[True] / best[False]
     print(f"bearing / linear (cpu best): {ratio:.2f} (target <= 3)")
+    print(f"two bearings / linear (cpu best): {best['two'] / best[False]:.2f}")
     return 0
 
 

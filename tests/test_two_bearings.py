@@ -165,9 +165,11 @@ def test_gear_bearing_bpfo_in_gear_housing_more_than_in_pinion_housing():
 
     The SES of the band of maximum kurtosis of the gear-housing acceleration has its largest line
     within 1 % of BPFO. The impacts also reach the pinion housing through the mesh, so BPFO shows
-    there too, but less far above the floor. Measured (seed 0): line / local floor 65.7 (gear
-    housing) vs 40.4 (pinion housing) in each channel's own kurtogram band, ratio 1.63; 4.63 vs
-    2.36 in the full band 100-9500 Hz, ratio 1.96. Asserted with margin: 1.3 and 1.5.
+    there too (35-45x its floor in the pinion channel's own kurtogram band), but less far above
+    the floor. Measured (seed 0): line / local floor 65.7 (gear housing) vs 40.4 (pinion
+    housing) in each channel's own kurtogram band, ratio 1.63; 4.63 vs 2.36 in the full band
+    100-9500 Hz, ratio 1.96. Over seeds 1, 2, 5 the ratios were 1.32-2.37 and 1.80-6.39 (the
+    kurtogram's band choice moves with the jitter). Asserted: 1.2 and 1.5.
     """
     rec = outer_gear_record()
     assert rec.metadata["signal_name"] == "gear_housing_acceleration_m_s2"
@@ -187,7 +189,7 @@ def test_gear_bearing_bpfo_in_gear_housing_more_than_in_pinion_housing():
         if name == "gear":
             assert abs(res.peaks[0].frequency_hz - bpfo) <= 0.01 * bpfo
             assert line(res, 2 * bpfo).amplitude > 10.0 * floor(res, 2 * bpfo)
-    assert snr["gear"][0] > 1.3 * snr["pinion"][0]
+    assert snr["gear"][0] > 1.2 * snr["pinion"][0]
     assert snr["gear"][1] > 1.5 * snr["pinion"][1]
 
 

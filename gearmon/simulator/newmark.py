@@ -83,9 +83,10 @@ class NewmarkProblem:
         Initial displacement and velocity.
     limit : float
         A displacement magnitude beyond which the run is declared divergent.
-    bearing : BearingCoupling or None
+    bearing : BearingCoupling, tuple of two BearingCoupling, or None
         A nonlinear rolling bearing between a gear and its housing
-        (:mod:`gearmon.simulator.newmark_bearing`); ``None``: linear supports only.
+        (:mod:`gearmon.simulator.newmark_bearing`), or one on each gear
+        (:mod:`gearmon.simulator.newmark_two_bearings`); ``None``: linear supports only.
     """
 
     t: np.ndarray
