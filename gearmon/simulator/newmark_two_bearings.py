@@ -41,6 +41,7 @@ from numba import njit
 
 from gearmon.simulator import bearing_kernel as bk
 from gearmon.simulator import jit_cache
+from gearmon.simulator import newmark_bearing as _nb
 from gearmon.simulator.newmark import NewmarkProblem, NewmarkResult
 from gearmon.simulator.newmark_bearing import (
     NEWTON_RTOL_FAST,
@@ -50,7 +51,8 @@ from gearmon.simulator.newmark_bearing import (
 )
 from gearmon.simulator.newmark_bearing_reference import MAX_NEWTON, NEWTON_ATOL, couplings
 
-jit_cache.guard(__file__, bk.__file__)
+# the kernel calls compiled functions of bearing_kernel and newmark_bearing
+jit_cache.guard(__file__, bk.__file__, _nb.__file__)
 
 #: nonlinear unknowns: the mesh and (x, y) of each of the two bearings
 R = 5
@@ -58,8 +60,8 @@ R = 5
 
 @njit(cache=True)
 def _solve_small(a, r, x):  # pragma: no cover - compiled
-    """Solve ``a x = r`` (m x m) by Gaussian elimination with partial pivoting (a, r overwritten)."""
-    m = r.size
+    """Solve ``a x = r`` (R x R) by Gaussian elimination with partial pivoting (a, r overwritten)."""
+    m = R  # a compile-time constant: the loops unroll
     for k in range(m):
         piv = k
         big = abs(a[k, k])
