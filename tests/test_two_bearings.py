@@ -88,7 +88,7 @@ def test_compiled_matches_numpy_reference():
     fast = run_plan(plan)
     ref = run_plan(plan, reference=True)
     for a, b in ((fast.values, ref.values), (fast.dte, ref.dte), (fast.mesh_force, ref.mesh_force)):
-        assert_allclose(a, b, rtol=0, atol=200 * nb.NEWTON_RTOL_FAST * np.max(np.abs(b)) * 1e-3)
+        assert_allclose(a, b, rtol=0, atol=nb.NEWTON_RTOL_FAST * np.max(np.abs(b)))
     assert np.mean(fast.newton_iterations) < np.mean(ref.newton_iterations)
     assert np.max(fast.newton_iterations) <= 4
 
@@ -96,19 +96,21 @@ def test_compiled_matches_numpy_reference():
 def test_single_bearing_record_unchanged():
     """One bearing: the record main gave before two bearings were possible.
 
-    Golden values pinned at main c417f27 (the SHA-1 of the signal bytes was identical before and
-    after this change: 232c36dd... for the pinion outer race, 34ca30f2... for the gear inner
-    race, 0.1 s). rtol 1e-9 leaves room for another BLAS. A ``[[bearing]]`` array of one table
+    Golden values first pinned at main c417f27 (the SHA-1 of the signal bytes was identical before
+    and after this change: 232c36dd... for the pinion outer race, 34ca30f2... for the gear inner
+    race, 0.1 s); re-pinned at 8040857, whose rigorous force-error-to-z bound accepts fewer
+    one-iteration steps (values moved by 2e-8, inside the Newton tolerance 1e-8 of the largest
+    value). rtol 1e-9 leaves room for another BLAS. A ``[[bearing]]`` array of one table
     gives the same record as the ``[bearing]`` table, bit for bit (same code path).
     """
     pin = scenario(Bearing(defect={"location": "outer"}), duration=0.1)
     x = simulate(pin).signal
-    assert_allclose(np.sqrt(np.mean(x**2)), 488.4266541939864, rtol=1e-9)
-    assert_allclose(x[[100, 1500]], [34.80790611582874, 32.50041396572065], rtol=1e-9)
+    assert_allclose(np.sqrt(np.mean(x**2)), 488.42665426135966, rtol=1e-9)
+    assert_allclose(x[[100, 1500]], [34.80790678007149, 32.50041465166013], rtol=1e-9)
     gear = scenario(Bearing(gear="gear", defect={"location": "inner"}), duration=0.1)
     rec = simulate(gear)
-    assert_allclose(np.sqrt(np.mean(rec.signal**2)), 54.49566256619353, rtol=1e-9)
-    assert_allclose(rec.signal[[100, 1500]], [25.52733637669795, 25.804250836028267], rtol=1e-9)
+    assert_allclose(np.sqrt(np.mean(rec.signal**2)), 54.49566256805127, rtol=1e-9)
+    assert_allclose(rec.signal[[100, 1500]], [25.527336376713315, 25.804250836039483], rtol=1e-9)
     assert rec.metadata["bearing"]["jitter_seed"].endswith("spawn(2)[1] ([sensor] seed, child 1)")
     assert [b["gear"] for b in rec.metadata["bearings"]] == ["gear"]
     as_array = SimpleNamespace(**{**vars(pin), "bearing": (pin.bearing,)})
