@@ -7,7 +7,7 @@ from numpy.testing import assert_allclose
 from gearmon.simulator.dynamics_config import Operation, Sensor
 from gearmon.simulator.iso6336 import iso6336_stiffness
 from gearmon.simulator.scenario import StiffnessOptions, load_scenario
-from gearmon.simulator.simulation import scenario_tvms
+from gearmon.simulator.scenario_tvms import scenario_tvms
 
 
 def _scenario(load_torque_nm: float, calibration: str):
