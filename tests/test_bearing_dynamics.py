@@ -143,6 +143,31 @@ def test_metadata_labels_seed_and_default_sensor():
     assert simulate(scenario("outer", duration=0.05, cracks=[crack])).metadata["condition"] == (
         "compound"
     )
+    # a bearing without a defect is a healthy (nonlinear) support, not a fault
+    healthy = simulate(scenario(None, duration=0.05)).metadata
+    assert (healthy["condition"], healthy["faults"]) == ("healthy", [])
+    assert healthy["bearing"]["defect_location"] is None
+    cracked = simulate(scenario(None, duration=0.05, cracks=[crack])).metadata
+    assert (cracked["condition"], cracked["faults"]) == ("crack", ["crack"])
+
+
+@pytest.mark.parametrize("torque_nm", [5.0, 0.2])
+def test_light_load_starts_inside_the_clearance(torque_nm):
+    """At light load the journal starts inside its clearance, where the bearing has no stiffness
+    in some direction (the static Newton's Jacobian is singular): the static solve steps with a
+    regularised tangent and still reaches the true equilibrium; one and two bearings."""
+    from gearmon.simulator.dynamics_config import Operation
+    from gearmon.simulator.simulation import plan_run
+
+    op = Operation(input_speed_rpm=1500, load_torque_nm=torque_nm, input_torque_nm=0.4 * torque_nm)
+    for brg in (Bearing(defect={"location": "outer"}),
+                (Bearing(gear="pinion"), Bearing(gear="gear", defect={"location": "outer"}))):  # fmt: skip
+        sc = scenario("outer", duration=0.05)
+        sc.operation, sc.bearing = op, brg
+        plan = plan_run(sc)
+        assert np.all(np.isfinite(plan.problem.q0))
+        rec = simulate(sc)
+        assert np.all(np.isfinite(rec.signal)) and np.std(rec.signal) > 0
 
 
 def test_jitter_follows_the_seed():

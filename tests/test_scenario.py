@@ -116,6 +116,20 @@ def test_base_loop_is_an_error(tmp_path):
         load_scenario(tmp_path / "a.toml")
 
 
+def test_table_over_a_base_array_is_an_error(tmp_path):
+    """A [bearing] table cannot silently replace the base's [[bearing]] pair."""
+    from gearmon.simulator.scenario import scenario_dir
+
+    base = scenario_dir() / "bearings_both_outer_gear.toml"
+    (tmp_path / "child.toml").write_text(
+        f'base = "{base.as_posix()}"\n[bearing]\nclearance_um = 10.0\n'
+    )
+    with pytest.raises(
+        ScenarioError, match=r"\[bearing\] cannot override .*\[\[bearing\]\] array of 2"
+    ):
+        load_scenario(tmp_path / "child.toml")
+
+
 def test_unknown_name_lists_library():
     with pytest.raises(ScenarioError, match=r"'crack_5O'.*did you mean 'crack_50'"):
         load_scenario("crack_5O")

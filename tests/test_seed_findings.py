@@ -64,7 +64,8 @@ def test_every_library_scenario_loads_and_simulates(name):
     for ch in rec.channels.values():
         assert np.all(np.isfinite(ch))
     md = rec.metadata
-    if sc.bearing is not None:
+    bearings = sc.bearing if isinstance(sc.bearing, tuple) else (sc.bearing,)
+    if any(b is not None and b.defect is not None for b in bearings):
         shaft = sc.shaft_crack is not None and sc.shaft_crack.depth_ratio > 0
         expected = "compound" if sc.cracks or shaft else "bearing"
     else:

@@ -365,7 +365,17 @@ def static_state(
             jac = jac + pb @ kt @ pb.T
         if np.max(np.abs(r)) <= 1e-9 * scale:
             return q
-        dq = np.linalg.solve(jac, r)
+        try:
+            dq = np.linalg.solve(jac, r)
+        except np.linalg.LinAlgError:
+            # a journal inside its clearance (light load) has no stiffness in some direction:
+            # step with the tangent of every element at 1 um of contact added (changes the path,
+            # not the equilibrium: the residual test above is on the true forces)
+            for b_, pb in zip(bms, pbs, strict=True):
+                pa = b_.arrays.params
+                k_reg = pa[bk.P_Z] / 2 * pa[bk.P_N] * pa[bk.P_K] * 1e-6 ** (pa[bk.P_N] - 1.0)
+                jac = jac + k_reg * (pb @ pb.T)
+            dq = np.linalg.solve(jac, r)
         du = max(np.max(np.abs(pb.T @ dq)) for pb in pbs)
         q = q - dq * (min(1.0, lim / du) if du > 0 else 1.0)
     raise SimulationError(

@@ -129,7 +129,11 @@ class Bearing:
     Parameters
     ----------
     gear : {"pinion", "gear"}
-        The gear whose linear support the bearing replaces (x and y).
+        The gear whose linear support the bearing replaces (x and y). Angles (defect positions,
+        the cage) are measured from +x towards +y in the sense the shaft turns in the model,
+        which is the same +phi sense for both shafts: on the gear's bearing (whose shaft really
+        counter-rotates) a defect at ``angle_deg`` = a sits where a physical, mirrored frame
+        has 180 - a. Fault frequencies and the y channels are unaffected.
     elements : int
         Number of rolling elements Z (>= 3).
     element_diameter_mm, pitch_diameter_mm : float

@@ -17,8 +17,10 @@ single-bearing kernel are kept per bearing: lazy element activation
 (:func:`gearmon.simulator.bearing_kernel.activate_nb`), incremental cos/sin of each cage angle
 (re-anchored every ``ROTATE_ANCHOR`` steps), the quadratic predictor of ``z`` over uniform steps
 and the one-iteration acceptance on the rigorous linearisation bound
-(:func:`gearmon.simulator.bearing_kernel.linearisation_bound_nb`), now summed over both bearings
-through the columns of ``G``: ``sum_c max_a |G_ac| e_c <= tol``. Each bearing's arrays are
+(:func:`gearmon.simulator.bearing_kernel.linearisation_bound_nb`) for both bearings, mapped to
+``z`` as in the single-bearing kernel: ``max_a G_aa * e^T |G| e <= tol^2`` (``e`` the four
+per-component force-error bounds; Cauchy-Schwarz with ``(G^-1 + D)^-1 <= G``), and only when
+the backlash region is unchanged. Each bearing's arrays are
 separate kernel arguments (its own ``params``, ``jitter`` and work array), never views taken in
 the loop; the two shaft angles are the rows of one ``theta`` array.
 

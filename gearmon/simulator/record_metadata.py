@@ -35,17 +35,20 @@ def faults(scenario: Any) -> list[str]:
 
     ``condition`` is ``healthy``, the single fault, or ``compound`` for two or more; this list
     tells the compound records apart (tooth crack + bearing: ``["crack", "bearing"]``; shaft
-    crack + bearing: ``["shaft_crack", "bearing"]``). A shaft crack of depth ratio 0 is no fault.
+    crack + bearing: ``["shaft_crack", "bearing"]``). A shaft crack of depth ratio 0 is no fault,
+    nor is a rolling bearing without a defect (a healthy nonlinear support); which bearing has the
+    defect is in the ``bearings`` metadata (``gear``, ``defect_location``).
     """
     cracks = tuple(getattr(scenario, "cracks", ()) or ())
     shaft = section(scenario, "shaft_crack")
-    bearing = section(scenario, "bearing_fault") or section(scenario, "bearing")
+    bearing = section(scenario, "bearing")
+    bearings = bearing if isinstance(bearing, tuple) else () if bearing is None else (bearing,)
     return [
         name
         for name, present in (
             ("crack", bool(cracks)),
             ("shaft_crack", shaft is not None and shaft.depth_ratio > 0),
-            ("bearing", bearing is not None),
+            ("bearing", any(getattr(b, "defect", None) is not None for b in bearings)),
         )
         if present
     ]

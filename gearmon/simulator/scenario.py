@@ -17,7 +17,8 @@ Rules, the same for every table:
 - values are checked by the dataclass itself (``__post_init__``), with messages that name the
   parameter, the value and the allowed range;
 - a top-level ``base = "other.toml"`` loads that file first and the tables of this file
-  override it key by key (``[[crack]]`` lists are replaced, not merged); paths written in a
+  override it key by key (``[[crack]]`` and ``[[bearing]]`` arrays are replaced, not merged; a
+  ``[bearing]`` table over a base's ``[[bearing]]`` array is an error); paths written in a
   file (``base`` and any key ending in ``_file``) resolve relative to that file.
 
 Scenario files ship inside the package (``simulator/scenarios/`` of the repository, installed as
@@ -301,6 +302,11 @@ def _merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
     for key, value in over.items():
         if isinstance(value, dict) and isinstance(out.get(key), dict):
             out[key] = _merge(out[key], value)
+        elif isinstance(value, dict) and isinstance(out.get(key), list):
+            raise ScenarioError(
+                f"[{key}] cannot override the base file's [[{key}]] array of {len(out[key])} "
+                f"table(s) key by key; write [[{key}]] tables for all of them"
+            )
         else:
             out[key] = value
     return out
