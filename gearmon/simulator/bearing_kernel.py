@@ -321,20 +321,8 @@ def element_state_nb(theta, params, jitter, work):  # pragma: no cover - compile
     cos/sin of its nominal offset (``params[P_TAIL:]``) and of its small jitter angle.
     """
     cage, advance, d_ang = cage_state_nb(theta, params, work)
-    z = int(params[P_Z])
-    for j in range(z):
-        lo, hi, w = _pass_nb(params[P_TAIL + 2 * z + j] + advance, jitter.shape[0])
-        jit = jitter[hi, j] if w == 1.0 else jitter[lo, j] + w * (jitter[hi, j] - jitter[lo, j])
-        cj, sj = cos_sin_small_nb(jit)
-        c, s, dep = _element_nb(
-            j, _TWO_PI / z, jit, cj, sj, work[W_CNOM, j], work[W_SNOM, j], cage, d_ang,
-            int(params[P_DEFECT]), params[P_ARC_RADIUS], params[P_HALF_WIDTH], params[P_DEPTH],
-            params[P_REFF_OUT], params[P_REFF_IN],
-        )  # fmt: skip
-        work[W_COS, j] = c
-        work[W_SIN, j] = s
-        work[W_DEPTH, j] = dep
-        work[W_ACTIVE, j] = 1.0
+    # an infinite jitter bound makes every element a candidate: all are computed
+    activate_nb(1.0, 0.0, cage, advance, d_ang, work, params, jitter, math.inf)
 
 
 @njit(cache=True)
@@ -364,7 +352,8 @@ def activate_nb(ux, uy, cage, advance, d_ang, work, params, jitter, jbound):  # 
     cannot then be positive (the jitter turns its unit vector by at most ``jbound``, the depth is
     never negative). Otherwise its jittered cos/sin and defect depth go to rows ``W_COS``,
     ``W_SIN``, ``W_DEPTH`` and ``W_ACTIVE`` is set. ``cage``, ``advance``, ``d_ang`` from
-    :func:`cage_scalars_nb` at the step's shaft angle; ``jbound`` from :func:`jitter_bound`.
+    :func:`cage_scalars_nb` at the step's shaft angle; ``jbound`` from :func:`jitter_bound`
+    (``inf`` with a nonzero ``u`` computes every element: :func:`element_state_nb`).
     """
     z = int(params[P_Z])
     gap = params[P_GAP]
