@@ -400,6 +400,10 @@ class Operation:
     input_torque_nm : float, optional
         Driving torque [N m]; only checked: it must equal ``load_torque_nm * z1 / z2`` within 1 %
         (the motor imposes the speed, so the driving torque follows from the load).
+    initial_pinion_angle_deg : float
+        Pinion (motor) angle at the first sample of the record [deg], in [0, 360): which tooth
+        pair is in mesh, and where the cracked tooth is, when the record starts. 0 is the
+        stiffness engine's angle origin (pinion tooth 0 entering contact).
     """
 
     input_speed_rpm: float | tuple[float, float] = key(
@@ -418,6 +422,16 @@ class Operation:
         low=0.0,
         low_inclusive=False,
         doc="driving torque, only checked: load_torque_nm z1 / z2 within 1 %",
+    )
+    initial_pinion_angle_deg: float = key(
+        0.0,
+        unit="deg",
+        low=0.0,
+        high=360.0,
+        high_inclusive=False,
+        doc="pinion angle at the first sample of the record (0: the stiffness engine's origin)",
+        source="a choice: datasets draw it, so a record does not always start at the same "
+        "mesh phase",
     )
 
     def __post_init__(self) -> None:

@@ -76,23 +76,23 @@ def load_torque_into(t, load, out):  # pragma: no cover - compiled
 
 @njit(cache=True)
 def speed_angle_into(t, speed, out):  # pragma: no cover - compiled
-    """``out[i]`` = the motor angle Theta(t[i]) [rad]; ``speed = (w0, alpha, duration)``:
-    ``w0 t`` before the record, the run-up over ``[0, duration]``, then the end speed."""
-    w0, alpha, duration = speed[0], speed[1], speed[2]
+    """``out[i]`` = the motor angle Theta(t[i]) [rad]; ``speed = (w0, alpha, duration, theta0)``:
+    ``theta0 + w0 t`` before the record, the run-up over ``[0, duration]``, then the end speed."""
+    w0, alpha, duration, theta0 = speed[0], speed[1], speed[2], speed[3]
     if alpha == 0.0:
         for i in range(t.size):
-            out[i] = w0 * t[i]
+            out[i] = theta0 + w0 * t[i]
         return
     end = w0 * duration + 0.5 * alpha * duration * duration
     w1 = w0 + alpha * duration
     for i in range(t.size):
         ti = t[i]
         if ti <= 0.0:
-            out[i] = w0 * ti
+            out[i] = theta0 + w0 * ti
         elif ti >= duration:
-            out[i] = end + w1 * (ti - duration)
+            out[i] = theta0 + end + w1 * (ti - duration)
         else:
-            out[i] = w0 * ti + 0.5 * alpha * ti * ti
+            out[i] = theta0 + w0 * ti + 0.5 * alpha * ti * ti
 
 
 @njit(cache=True)
@@ -177,19 +177,23 @@ class SpeedProfile:
     omega0, omega1 : float
         Speed at the start and at the end of the record [rad/s].
     duration : float
-        Record length T [s]; the speed ramps linearly over ``[0, T]`` and Theta(0) = 0.
+        Record length T [s]; the speed ramps linearly over ``[0, T]``.
+    theta0 : float
+        Theta(0) [rad], the angle at the first sample of the record (``[operation]``
+        ``initial_pinion_angle_deg``); default 0.
     """
 
-    def __init__(self, omega0: float, omega1: float, duration: float) -> None:
+    def __init__(self, omega0: float, omega1: float, duration: float, theta0: float = 0.0) -> None:
         self.omega0 = float(omega0)
         self.omega1 = float(omega1)
         self.duration = float(duration)
+        self.theta0 = float(theta0)
         self.alpha = (self.omega1 - self.omega0) / self.duration
 
     @property
     def params(self) -> np.ndarray:
-        """``(omega0, alpha, duration)``, as the compiled functions read them."""
-        return np.array([self.omega0, self.alpha, self.duration])
+        """``(omega0, alpha, duration, theta0)``, as the compiled functions read them."""
+        return np.array([self.omega0, self.alpha, self.duration, self.theta0])
 
     @property
     def constant(self) -> bool:
@@ -210,7 +214,7 @@ class SpeedProfile:
 
     def time_of_angle(self, theta: np.ndarray) -> np.ndarray:
         """Inverse of :meth:`angle`: the time [s] at which Theta reaches ``theta`` [rad]."""
-        theta = np.asarray(theta, dtype=float)
+        theta = np.asarray(theta, dtype=float) - self.theta0
         if self.constant:
             return theta / self.omega0
         w0, alpha, duration = self.omega0, self.alpha, self.duration
@@ -281,7 +285,7 @@ def _fill(
     """Fill every per-node array of a run in one pass.
 
     ``sw_node[j]`` is -1 for a switch inserted between uniform nodes, or the uniform index it
-    coincides with. ``speed = (w0, alpha, duration)`` (:attr:`SpeedProfile.params`), ``load`` from
+    coincides with. ``speed = (w0, alpha, duration, theta0)`` (:attr:`SpeedProfile.params`), ``load`` from
     :func:`load_params`, ``error = (e_m, e_r, phase, z1)``.
     """
     nb = breaks.size

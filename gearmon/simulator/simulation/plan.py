@@ -557,7 +557,12 @@ def plan_run(
     k_start = math.ceil(t_settle * fs_int) + pad  # internal samples before t = 0
     n_uni = k_start + (n_out - 1) * factor + pad + 1
     rpm0, rpm1 = op.speed_range_rpm
-    speed = grid.SpeedProfile(rpm_to_rad_s(rpm0), rpm_to_rad_s(rpm1), n_out / fs)
+    speed = grid.SpeedProfile(
+        rpm_to_rad_s(rpm0),
+        rpm_to_rad_s(rpm1),
+        n_out / fs,
+        math.radians(op.initial_pinion_angle_deg),
+    )
     first, last = grid.switch_range(tvms, speed, -k_start * h, (n_uni - 1 - k_start) * h)
     n_nodes = n_uni + (last - first)
     names, select, differentiate = _channels(model, sensor, default_housing(scenario.bearings))
