@@ -30,6 +30,7 @@ COMMANDS: dict[str, str] = {
     "spectrum": "spectrum",
     "envelope": "envelope",
     "bearing-frequencies": "bearing_frequencies",
+    "dataset": "dataset",
     "demo": "demo",
 }
 
@@ -62,6 +63,7 @@ examples:
   gearmon simulate crack_50 -o crack.csv        a record of a library scenario
   gearmon indicators crack.csv --rpm 1500 --teeth 36 90 --baseline healthy.csv
   gearmon envelope bearing.csv --band auto --bearing skf6205 --rpm 1797
+  gearmon dataset generate demo -o demo-data --jobs 2   a training dataset from a recipe
   gearmon COMMAND --help                        the options of one command
 
 Bad input is one line on stderr naming the option, the value and the allowed range, with

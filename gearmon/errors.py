@@ -12,6 +12,7 @@ import math
 from collections.abc import Iterable
 
 __all__ = [
+    "DatasetError",
     "GearmonError",
     "GearmonWarning",
     "GeometryError",
@@ -55,6 +56,11 @@ class SignalError(GearmonError):
 
 class SimulationError(GearmonError):
     """A simulation that diverged or could not be carried out."""
+
+
+class DatasetError(GearmonError):
+    """A dataset recipe, or a dataset directory, that cannot be used as asked (unknown keys,
+    impossible ranges, another recipe's dataset, a damaged shard)."""
 
 
 class OutputError(GearmonError):

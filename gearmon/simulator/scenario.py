@@ -60,8 +60,11 @@ __all__ = [
     "find_scenario",
     "load_bearing",
     "load_scenario",
+    "merge_tables",
+    "read_toml",
     "scenario_dir",
     "scenario_from_dict",
+    "scenario_tables",
 ]
 
 #: the table classes this module's imports register (kept for the reader; the registry is the
@@ -341,7 +344,7 @@ def _read_toml(path: Path, seen: tuple[Path, ...] = ()) -> dict[str, Any]:
         raise ScenarioError(f"{path}: base must be a file name, got {base!r}")
     parent = _read_toml(_base_file(base, path), (*seen, path))
     parent.pop("name", None)
-    return _merge(parent, data)
+    return merge_tables(parent, data)
 
 
 def _base_file(base: str, naming: Path) -> Path:
@@ -360,6 +363,16 @@ def _base_file(base: str, naming: Path) -> Path:
     raise ScenarioError(
         f"{naming}: base {base!r} is neither a file beside it nor a library scenario{extra}"
     )
+
+
+def scenario_tables(path_or_name: str | Path) -> tuple[Path, dict[str, Any]]:
+    """The file of a scenario (path or library name) and its tables, its base files merged in.
+
+    The plain TOML values, paths of ``*_file`` keys made absolute: what
+    :func:`scenario_from_dict` validates (``load_scenario`` is the two together).
+    """
+    path = find_scenario(path_or_name)
+    return path, _read_toml(path)
 
 
 def read_toml(path: str | Path) -> dict[str, Any]:
@@ -416,7 +429,14 @@ def _resolve_paths(data: dict[str, Any], root: Path) -> None:
 _CHECK_KEYS = {"operation": {"input_torque_nm": "load_torque_nm"}}
 
 
-def _merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
+def merge_tables(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
+    """The tables of a file over those of its ``base`` file: the rules of the module docstring.
+
+    Tables merge key by key (sub-tables too); ``[[array]]`` tables and plain values of ``over``
+    replace the base's; a ``[table]`` over a base's ``[[table]]`` array is an error; a key that
+    only checks another (``input_torque_nm``) is not inherited when ``over`` sets the key it
+    checks. Neither argument is modified.
+    """
     out = dict(base)
     for key, value in over.items():
         if isinstance(value, dict) and isinstance(out.get(key), dict):
@@ -424,7 +444,7 @@ def _merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
             for check, checked in _CHECK_KEYS.get(key, {}).items():
                 if checked in value and check not in value:
                     inherited.pop(check, None)  # the base's check was of the base's value
-            out[key] = _merge(inherited, value)
+            out[key] = merge_tables(inherited, value)
         elif isinstance(value, dict) and isinstance(out.get(key), list):
             raise ScenarioError(
                 f"[{key}] cannot override the base file's [[{key}]] array of {len(out[key])} "
@@ -533,8 +553,7 @@ def load_scenario(path_or_name: str | Path) -> Scenario:
     >>> s.cracks
     ()
     """
-    path = find_scenario(path_or_name)
-    tables = _read_toml(path)
+    path, tables = scenario_tables(path_or_name)
     return scenario_from_dict(tables, name=path.stem, path=path)
 
 

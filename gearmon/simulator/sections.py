@@ -49,6 +49,7 @@ __all__ = [
     "StiffnessOptions",
     "TableSpec",
     "check_keys",
+    "check_value",
     "key",
     "key_specs",
     "register",
@@ -153,7 +154,10 @@ def key_specs(cls: type) -> Iterator[tuple[dataclasses.Field, KeySpec]]:
             yield f, spec
 
 
-def _one(name: str, spec: KeySpec, value: Any, error: type[GearmonError]) -> Any:
+def check_value(name: str, spec: KeySpec, value: Any, error: type[GearmonError]) -> Any:
+    """One value of a key against its :class:`KeySpec` (type, choices, range); the value as the
+    table stores it (an ``int`` for an integer key). Raises ``error`` naming ``name``, the value
+    and the allowed range."""
     if spec.choices is not None:
         return check_choice(name, value, spec.choices, error=error)
     if spec.kind == "bool":
@@ -213,9 +217,9 @@ def check_keys(table: Any) -> None:
                 what = spec.items_name if spec.items == 2 else f"a list of {spec.items}"
                 alt = "a number or " if spec.scalar_or_items else ""
                 raise error(f"{name} must be {alt}{what}, got {_show(value)}")
-            norm = tuple(_one(name, spec, v, error) for v in value)
+            norm = tuple(check_value(name, spec, v, error) for v in value)
         else:
-            norm = _one(name, spec, value, error)
+            norm = check_value(name, spec, value, error)
         object.__setattr__(table, f.name, norm)
 
 

@@ -1,7 +1,8 @@
 """The labels and metadata a simulated :class:`~gearmon.simulator.simulation.record.Record` carries.
 
 Every scenario parameter (defaults spelled out), the labels a dataset or classifier needs
-(``condition``, ``faults``, ``load_kind``, crack gear, tooth, depth in percent and mm, angle and case,
+(``condition``, ``faults``, ``load_kind``, ``crack_severity`` of the deepest crack,
+``bearing_defect``, crack gear, tooth, depth in percent and mm, angle and case,
 fluctuation amplitude and frequency, speed), the seed, the gearmon version, and what the run
 found (natural frequencies, settling time, internal rate, decimation).
 
@@ -27,7 +28,22 @@ from gearmon.simulator.simulation import acquisition
 if TYPE_CHECKING:
     from gearmon.simulator.simulation.plan import Plan
 
-__all__ = ["condition", "crack_labels", "faults", "metadata"]
+__all__ = [
+    "SEVERITY_CLASSES",
+    "SEVERITY_EDGES_PERCENT",
+    "bearing_defect",
+    "condition",
+    "crack_labels",
+    "crack_severity",
+    "faults",
+    "metadata",
+]
+
+#: crack-severity classes, in order of depth
+SEVERITY_CLASSES = ("none", "incipient", "moderate", "severe")
+#: their half-open depth bins [edge_k, edge_k+1) of the crack depth 100 q / (2 q0) [%] (the
+#: datasets issue's classes: none [0, 5), incipient [5, 25), moderate [25, 50), severe [50, 100])
+SEVERITY_EDGES_PERCENT = (0.0, 5.0, 25.0, 50.0, 100.0)
 
 
 def faults(scenario: Scenario) -> list[str]:
@@ -49,6 +65,30 @@ def faults(scenario: Scenario) -> list[str]:
         )
         if present
     ]
+
+
+def crack_severity(depth_percent: float) -> str:
+    """The severity class of a crack depth [%]: the bin of :data:`SEVERITY_EDGES_PERCENT` it is in.
+
+    Examples
+    --------
+    >>> [crack_severity(d) for d in (0.0, 4.99, 5.0, 24.9, 25.0, 50.0, 70.0)]
+    ['none', 'none', 'incipient', 'incipient', 'moderate', 'severe', 'severe']
+    """
+    d = float(depth_percent)
+    if not 0.0 <= d <= SEVERITY_EDGES_PERCENT[-1]:
+        raise ValueError(f"crack depth_percent must be in [0, 100], got {d:g}")
+    for name, high in zip(SEVERITY_CLASSES, SEVERITY_EDGES_PERCENT[1:], strict=True):
+        if d < high:
+            return name
+    return SEVERITY_CLASSES[-1]  # 100 % closes the last bin
+
+
+def bearing_defect(scenario: Scenario) -> str:
+    """``none``, or the defect location of the scenario's rolling bearings (``outer``, ``inner``,
+    ``element``; two different ones joined by ``+`` in alphabetical order)."""
+    found = sorted({b.defect.location for b in scenario.bearings if b.defect is not None})
+    return "+".join(found) if found else "none"
 
 
 def condition(scenario: Scenario) -> str:
@@ -103,12 +143,15 @@ def metadata(scenario: Scenario, plan: Plan) -> dict[str, Any]:
         meta_bearing = dict(listed[0])
     elif len(listed) == 2:
         meta_bearing = {"gear": "both", "count": 2}
+    per_crack = crack_labels(scenario.gear_pair, cracks)
     return {
         "scenario": scenario.name,
         "condition": condition(scenario),
         "faults": faults(scenario),
         "load_kind": load.kind,
-        **crack_labels(scenario.gear_pair, cracks),
+        "crack_severity": crack_severity(max(per_crack["crack_depth_percent"], default=0.0)),
+        "bearing_defect": bearing_defect(scenario),
+        **per_crack,
         "shaft_crack_depth_ratio": None if shaft is None else shaft.depth_ratio,
         "fluctuation_amplitude_nm": load.amplitude_nm if load.kind == "cosine" else 0.0,
         "fluctuation_frequency_hz": load.frequency_hz if load.kind == "cosine" else 0.0,
