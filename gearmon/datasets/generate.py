@@ -51,7 +51,7 @@ from gearmon.core.files import atomic_path, atomic_write, path_status
 from gearmon.core.records import plain
 from gearmon.datasets import store
 from gearmon.datasets.recipe import Recipe
-from gearmon.errors import DatasetError, GearmonWarning
+from gearmon.errors import DatasetError, GearmonError, GearmonWarning
 from gearmon.simulator.simulation.labels import SEVERITY_CLASSES, crack_severity
 from gearmon.simulator.simulation.run import simulate
 from gearmon.simulator.simulation.warm import warm_up
@@ -138,12 +138,18 @@ def make_shard(
             scenario = recipe.scenario(int(index))
             with warnings.catch_warnings(record=True) as caught:
                 warnings.simplefilter("always")
-                rec = simulate(scenario)
+                try:
+                    rec = simulate(scenario)
+                except GearmonError as exc:
+                    raise DatasetError(f"recipe {recipe.name!r} record {index}: {exc}") from None
+            seen = set()  # counted once per record, however often the record warned
             for w in caught:
                 text = f"{w.category.__name__}: {w.message}"
                 kind = _kind(text)
-                counts[kind] += 1
-                examples.setdefault(kind, f"record {index}: {text}")
+                if kind not in seen:
+                    seen.add(kind)
+                    counts[kind] += 1
+                    examples.setdefault(kind, f"record {index}: {text}")
             if signals is None:
                 signals = np.empty((len(indices), rec.signal.size), dtype=recipe.dtype)
                 name = rec.signal_name

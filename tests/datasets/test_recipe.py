@@ -90,6 +90,7 @@ def test_limit_takes_every_stratum_in_proportion():
     assert r.select(None).size == 4000
 
 
+@pytest.mark.slow
 def test_crack_severity_distribution():
     """The shipped evaluation recipe: 1000 per class, depths in range, 20 % bearing defects."""
     r = load_recipe("crack_severity")
@@ -190,6 +191,7 @@ def test_grid_walks_the_product(tmp_path):
     assert r.values(6)["load.kind"] == "cosine"  # the second stratum starts its own walk
 
 
+@pytest.mark.slow
 def test_scenario_file_through_gearmon_simulate_gives_the_record(tiny, tmp_path):
     """Record i of a recipe is the plain scenario file `gearmon dataset scenario` writes,
     simulated by `gearmon simulate`: equal to the bit."""
