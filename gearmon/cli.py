@@ -31,6 +31,8 @@ COMMANDS: dict[str, str] = {
     "envelope": "envelope",
     "bearing-frequencies": "bearing_frequencies",
     "dataset": "dataset",
+    "train": "train",
+    "predict": "predict",
     "demo": "demo",
 }
 
@@ -64,6 +66,8 @@ examples:
   gearmon indicators crack.csv --rpm 1500 --teeth 36 90 --baseline healthy.csv
   gearmon envelope bearing.csv --band auto --bearing skf6205 --rpm 1797
   gearmon dataset generate demo -o demo-data --jobs 2   a training dataset from a recipe
+  gearmon train demo-data -o model.skops                 a crack-severity classifier
+  gearmon predict model.skops crack.csv --rpm 1500       its call per window of a signal
   gearmon COMMAND --help                        the options of one command
 
 Bad input is one line on stderr naming the option, the value and the allowed range, with

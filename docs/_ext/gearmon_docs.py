@@ -22,7 +22,13 @@ from docutils import nodes
 from sphinx.util.docutils import SphinxDirective
 
 #: the packages whose modules make the API reference (the command line has its own page)
-API_PACKAGES = ("gearmon.simulator", "gearmon.diagnostics", "gearmon.core")
+API_PACKAGES = (
+    "gearmon.simulator",
+    "gearmon.diagnostics",
+    "gearmon.datasets",
+    "gearmon.classifier",
+    "gearmon.core",
+)
 #: single modules of the API reference
 API_SINGLE = ("gearmon.errors",)
 #: the order tables are documented in (a file reads in this order); others follow
@@ -160,10 +166,15 @@ def cli_reference_rst() -> list[str]:
     lines = ["``gearmon``", "~~~~~~~~~~~", "", "::", ""]
     lines += ["   " + ln for ln in parser.format_help().splitlines()] + [""]
     sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
-    for name, p in sub.choices.items():
-        title = f"``gearmon {name}``"
+    todo = [(f"gearmon {name}", p) for name, p in sub.choices.items()]
+    while todo:
+        prog, p = todo.pop(0)
+        title = f"``{prog}``"
         lines += [title, "~" * len(title), "", "::", ""]
         lines += ["   " + ln for ln in p.format_help().splitlines()] + [""]
+        nested = [a for a in p._actions if isinstance(a, argparse._SubParsersAction)]
+        for action in nested:  # gearmon dataset generate | info | scenario
+            todo[:0] = [(f"{prog} {n}", q) for n, q in action.choices.items()]
     return lines
 
 

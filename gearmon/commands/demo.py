@@ -1,38 +1,60 @@
-"""The main job on the embedded default: the seed pair's mesh stiffness, healthy and cracked.
+"""The main job, end to end, on the shipped demo recipe: dataset, indicators, classifier.
 
-Computes the TVMS of the seed 000/001 gear pair for healthy teeth and for pinion tooth-root
-cracks of 10, 25, 50 and 70 % at 45 deg, compares Methods A and B and ISO 6336-1 with seed 001's
-Table 2, and writes demo-output/report.md with the figures (healthy vs cracked TVMS, the A / B /
-ISO comparison, k_mean against crack depth).
+1. generates ``datasets/demo.toml`` (160 records of 1 s: the crack-severity distribution, 40
+   per class, with bearing-defect distractors) into OUTPUT/dataset, with a progress bar;
+2. computes seed 000's relative increments (RMS, kurtosis, shape, impulse, crest factor against
+   the healthy records) per record and per severity class;
+3. trains and cross-validates (grouped by operating bins) the crack-severity classifier and
+   saves it as OUTPUT/model.skops;
+4. writes OUTPUT/report.md with the figures: healthy vs cracked spectra, relative increments
+   against crack depth, the confusion matrix.
+
+Run it again with --overwrite to redo it; the dataset is kept (resumed) when it is complete.
 """
 
 from __future__ import annotations
 
 import argparse
 
+from gearmon.commands._args import number
+
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
-        "--output",
-        default="demo-output",
-        help="directory for report.md and figures (default demo-output)",
-    )
+        "--output", default="demo-output",
+        help="directory for the dataset, model, report.md and figures (default demo-output)",
+    )  # fmt: skip
+    p.add_argument("--recipe", default="demo", help="recipe file or library name (default demo)")
+    p.add_argument(
+        "--jobs", type=number(1, 1024, integer=True), metavar="N",
+        help="worker processes (default: the machine's cores, at most 8)",
+    )  # fmt: skip
+    p.add_argument(
+        "--limit", type=number(8, 1e9, integer=True), metavar="N",
+        help="only N records of the recipe, from every stratum in proportion (default: all)",
+    )  # fmt: skip
     p.add_argument("--overwrite", action="store_true", help="replace an existing report")
 
 
 def run(args: argparse.Namespace) -> int:
+    import os
     from pathlib import Path
 
-    import numpy as np
-
     from gearmon import __version__
-    from gearmon.core.files import atomic_write
+    from gearmon.classifier.model import save_model, train
+    from gearmon.classifier.report import (
+        SEED_INDICATORS,
+        plot_confusion,
+        plot_increments,
+        plot_spectra,
+        relative_increment_table,
+        report_lines,
+    )
+    from gearmon.core.files import atomic_write, check_output
+    from gearmon.datasets.generate import generate
+    from gearmon.datasets.recipe import load_recipe
+    from gearmon.datasets.store import load
     from gearmon.errors import OutputError
-    from gearmon.simulator.cracks.tooth import Crack
-    from gearmon.simulator.plots import plot_bars, plot_series, plot_tvms
-    from gearmon.simulator.scenario import load_scenario
-    from gearmon.simulator.seeds import table2_comparison
-    from gearmon.simulator.stiffness.mesh import mesh_stiffness
 
     out = Path(args.output)
     if out.exists() and not out.is_dir():
@@ -40,135 +62,104 @@ def run(args: argparse.Namespace) -> int:
     if not out.parent.is_dir():
         raise OutputError(f"--output directory {str(out.parent)!r} does not exist")
     report = out / "report.md"
+    model_file = out / "model.skops"
     figures = {
-        "tvms": out / "tvms_healthy_vs_cracked.png",
-        "table2": out / "table2_comparison.png",
-        "depth": out / "k_mean_vs_crack_depth.png",
+        "spectra": out / "spectra_healthy_vs_cracked.png",
+        "increments": out / "relative_increments_vs_depth.png",
+        "confusion": out / "confusion_matrix.png",
     }
-    from gearmon.core.files import check_output
-
     out.mkdir(exist_ok=True)
-    for p in (report, *figures.values()):
+    for p in (report, model_file, *figures.values()):
         check_output(p, overwrite=args.overwrite)
+    recipe = load_recipe(args.recipe)
+    jobs = args.jobs or max(1, min(8, os.cpu_count() or 1))
+    data_dir = out / "dataset"
+    print(f"1/4 generating {recipe.name!r} into {data_dir} on {jobs} worker(s)")
+    generate(recipe, data_dir, jobs=jobs, limit=args.limit, overwrite=args.overwrite)
+    dataset = load(data_dir)
 
-    pair = load_scenario("healthy").gear_pair
-    theta = np.deg2rad(np.arange(0.0, 360.0, 0.1))
+    print("2/4 seed 000 relative increments against the healthy records")
+    table = relative_increment_table(dataset)
+    per_class = table.groupby("crack_severity")[list(SEED_INDICATORS)].mean() * 100
+    order = [c for c in dataset.manifest["severity_classes"] if c in per_class.index]
+    per_class = per_class.loc[order]
+    plot_increments(table, figures["increments"], overwrite=args.overwrite)
+    drawn = plot_spectra(dataset, figures["spectra"], overwrite=args.overwrite)
 
-    rows = table2_comparison(pair)
-    print("Seed pair: m 1.5 mm, z 36/90, 20 deg, b 12 mm, E 206 GPa, nu 0.289, bores 16.7/41.8 mm")
-    print(f"contact ratio {pair.contact_ratio:.4f}")
-    print(
-        f"{'':8s}{'k_single_max [N/m]':>20s}{'seed':>10s}{'diff':>8s}"
-        f"{'k_mean [N/m]':>16s}{'seed':>10s}{'diff':>8s}"
-    )
-    for r in rows:
-        print(
-            f"{r['method']:8s}{r['k_single_max']:20.3e}{r['seed_k_single_max']:10.2e}"
-            f"{r['vs_seed_single_percent']:7.1f}%{r['k_mean']:16.3e}{r['seed_k_mean']:10.2e}"
-            f"{r['vs_seed_mean_percent']:7.1f}%"
-        )
+    print("3/4 training the crack-severity classifier (grouped cross-validation)")
+    model, rep = train(dataset, "crack_severity", folds=5, jobs=jobs)
+    save_model(model, model_file, overwrite=args.overwrite)
+    plot_confusion(rep, figures["confusion"], overwrite=args.overwrite)
 
-    curves = {"healthy": mesh_stiffness(pair, theta, method="B")}
-    for depth in (10.0, 25.0, 50.0, 70.0):
-        crack = Crack(gear="pinion", tooth=0, depth_percent=depth, angle_deg=45.0)
-        curves[f"{depth:.0f} % at 45 deg"] = mesh_stiffness(pair, theta, method="B", cracks=[crack])
-    period = np.rad2deg(pair.mesh_period)
-    plot_tvms(
-        curves,
-        figures["tvms"],
-        window_deg=(0.0, 2.5 * period),
-        title="Seed pair TVMS (method B), pinion tooth 0 cracked",
-        overwrite=args.overwrite,
-    )
-
-    plot_bars(
-        [r["method"] for r in rows],
-        {
-            "k_single_max, gearmon": [r["k_single_max"] / 1e8 for r in rows],
-            "k_single_max, seed Table 2": [r["seed_k_single_max"] / 1e8 for r in rows],
-            "k_mean, gearmon": [r["k_mean"] / 1e8 for r in rows],
-            "k_mean, seed Table 2": [r["seed_k_mean"] / 1e8 for r in rows],
-        },
-        figures["table2"],
-        ylabel="stiffness [1e8 N/m]",
-        title="Seed 001 Table 2 vs gearmon (ISO 6336-1, methods A and B)",
-        overwrite=args.overwrite,
-    )
-
-    depths = np.arange(0.0, 95.0, 5.0)
-    series = {}
-    import warnings
-
-    from gearmon.simulator.cracks.tooth import DetachedToothWarning
-
-    for method in ("A", "B"):
-        ks = []
-        for d in depths:
-            cracks = (
-                []
-                if d == 0
-                else [Crack(gear="pinion", tooth=0, depth_percent=float(d), angle_deg=45.0)]
-            )
-            with warnings.catch_warnings():  # >= 69 % is case 4, said in the report
-                warnings.simplefilter("ignore", DetachedToothWarning)
-                m = mesh_stiffness(pair, theta, method=method, cracks=cracks)
-            ks.append(m.k_mean / 1e8)
-        series[f"method {method}"] = ks
-    plot_series(
-        depths,
-        series,
-        figures["depth"],
-        xlabel="crack depth [%] (45 deg, pinion tooth 0)",
-        ylabel="k_mean over one pinion revolution [1e8 N/m]",
-        title="Mean mesh stiffness vs crack depth",
-        overwrite=args.overwrite,
-    )
-
+    print("4/4 writing the report")
+    m = dataset.manifest
+    sig = m["signal"]
     lines = [
-        "# gearmon demo: mesh stiffness of the seed gear pair",
+        "# gearmon demo: a crack-severity dataset, its indicators and a classifier",
         "",
-        f"gearmon {__version__}. Seed 000/001 pair: m 1.5 mm, z 36/90, 20 deg, b 12 mm, "
-        "E 206 GPa, nu 0.289, bores 16.7 / 41.8 mm.",
-        f"Contact ratio {pair.contact_ratio:.4f}.",
+        f"gearmon {__version__}; recipe `{recipe.path.name}` ({recipe.description}).",
         "",
-        "## Seed 001 Table 2 against gearmon",
+        "## The dataset",
         "",
-        "| method | k_single_max [N/m] | seed | diff | k_mean [N/m] | seed | diff |",
-        "|---|---|---|---|---|---|---|",
+        f"{m['records']} records of {sig['samples'] / sig['sample_rate_hz']:g} s at "
+        f"{sig['sample_rate_hz']:g} Hz, channel `{sig['name']}` (a casing accelerometer at the "
+        f"pinion bearing housing), in `{data_dir.name}/` ({len(m['shards'])} shards, "
+        f"`metadata.parquet`, `manifest.json`).",
+        "",
+        "| label | counts |",
+        "|---|---|",
     ]
-    for r in rows:
+    for col in ("crack_severity", "bearing_defect", "condition"):
         lines.append(
-            f"| {r['method']} | {r['k_single_max']:.3e} | {r['seed_k_single_max']:.2e} | "
-            f"{r['vs_seed_single_percent']:+.1f} % | {r['k_mean']:.3e} | {r['seed_k_mean']:.2e} | "
-            f"{r['vs_seed_mean_percent']:+.1f} % |"
+            f"| {col} | " + ", ".join(f"{k}: {v}" for k, v in m["counts"][col].items()) + " |"
         )
     lines += [
         "",
-        "The seed's Methods A and B sit 30-40 % above a faithful standard potential-energy "
-        "implementation; see notebooks/01_mesh_stiffness.ipynb for the reasons.",
+        f"![spectra]({figures['spectra'].name})",
         "",
-        f"![Table 2]({figures['table2'].name})",
+        f"Records {drawn['healthy']} (healthy) and {drawn['cracked']} (the deepest crack without a "
+        "bearing defect) at close speeds.",
         "",
-        "## Healthy vs cracked TVMS (method B)",
+        "## Seed 000's relative increments, mean per severity class [%]",
         "",
-        "| case | k_mean [N/m] | k_min [N/m] | change of k_mean |",
-        "|---|---|---|---|",
+        "Against the mean of the healthy records without bearing defect, over varying speed "
+        "(1200-1800 rpm), load (150-350 N m) and fluctuation (0-20 %): the spread of the "
+        "operating conditions is of the order of the crack's effect on these indicators, which "
+        "is why the classifier works on pinion-synchronous features instead.",
+        "",
+        "| class | " + " | ".join(SEED_INDICATORS) + " |",
+        "|---|" + "---|" * len(SEED_INDICATORS),
     ]
-    k0 = curves["healthy"].k_mean
-    for label, m in curves.items():
-        lines.append(
-            f"| {label} | {m.k_mean:.4e} | {m.k_min:.4e} | {100 * (m.k_mean - k0) / k0:+.2f} % |"
-        )
+    for cls, row in per_class.iterrows():
+        lines.append(f"| {cls} | " + " | ".join(f"{v:+.1f}" for v in row) + " |")
     lines += [
         "",
-        f"![TVMS]({figures['tvms'].name})",
+        f"![relative increments]({figures['increments'].name})",
         "",
-        "## k_mean against crack depth",
+        "## The crack-severity classifier",
         "",
-        f"![k_mean vs depth]({figures['depth'].name})",
+        "```",
+        *report_lines(rep),
+        "```",
+        "",
+        f"![confusion matrix]({figures['confusion'].name})",
+        "",
+        f"The model is `{model_file.name}`; apply it to a signal with "
+        f"`gearmon predict {model_file} SIGNAL.csv --rpm RPM`.",
+        "",
+        "## Your own recipe or data",
+        "",
+        "```",
+        "gearmon dataset generate my_recipe.toml -o my-data --jobs 4",
+        "gearmon train my-data -o my-model.skops --confusion cm.png",
+        "gearmon predict my-model.skops measured.csv --rpm 1500",
+        "```",
         "",
     ]
     with atomic_write(report, overwrite=args.overwrite) as fh:
         fh.write("\n".join(lines))
-    print(f"wrote {report} and {len(figures)} figures")
+    print(
+        f"accuracy {rep.cv_accuracy:.3f} (grouped CV, {rep.n_records} records); wrote {report}, "
+        f"{model_file} and {len(figures)} figures"
+    )
     return 0

@@ -335,7 +335,9 @@ def generate(
     """
     if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
         raise DatasetError(f"jobs must be an integer >= 1, got {jobs!r}")
-    d = Path(directory)
+    # absolute: worker processes (loky reuses its workers across calls, dask's run elsewhere)
+    # need not share this process's working directory
+    d = Path(directory).absolute()
     selected = recipe.select(limit)
     identity = _identity(recipe, None if limit is None or limit >= recipe.n_records else int(limit))
     resume = _prepare(d, recipe, identity, overwrite)
@@ -409,6 +411,20 @@ def _finish(d: Path, recipe: Recipe, identity: dict, shards: list[dict]) -> dict
         col: {str(k): int(v) for k, v in frame[col].value_counts().sort_index().items()}
         for col in ("condition", "crack_severity", "bearing_defect", "load_kind", "stratum")
     }
+    first = recipe.scenario(int(shards[0]["indices"][0]))
+    machine = {
+        "teeth": list(first.gear_pair.teeth),
+        "bearings": [
+            {
+                "gear": b.gear,
+                "elements": b.elements,
+                "element_diameter_mm": b.element_diameter_mm,
+                "pitch_diameter_mm": b.pitch_diameter_mm,
+                "contact_angle_deg": b.contact_angle_deg,
+            }
+            for b in first.bearings
+        ],
+    }
     manifest = {
         "identity": identity,
         "recipe": recipe.name,
@@ -422,6 +438,7 @@ def _finish(d: Path, recipe: Recipe, identity: dict, shards: list[dict]) -> dict
             "samples": samples.pop(),
             "sample_rate_hz": float(frame["sample_rate_hz"].iloc[0]),
         },
+        "machine": machine,
         "severity_classes": list(SEVERITY_CLASSES),
         "group_by": dict(recipe.group_by),
         "groups": int(frame["group"].nunique()),

@@ -14,7 +14,10 @@ Submodules (each imported only when first used, so ``import gearmon.diagnostics`
 - :mod:`~gearmon.diagnostics.trending`: indicators and gear metrics of a signal file, whole or
   per window in bounded memory, against a healthy baseline (what ``gearmon indicators`` runs).
 - :mod:`~gearmon.diagnostics.xcorr`: normalised cross-correlation with lag.
-- :mod:`~gearmon.diagnostics.features`: the scikit-learn transformer ``IndicatorExtractor``.
+- :mod:`~gearmon.diagnostics.synchronous_features`: pinion-synchronous features of a tooth crack
+  from a record and its speed (the crack-severity classifier's input).
+- :mod:`~gearmon.diagnostics.features`: the scikit-learn transformers ``IndicatorExtractor`` and
+  ``CrackFeatures``.
 - :mod:`~gearmon.diagnostics.plots`: matplotlib figures.
 - :mod:`~gearmon.diagnostics.envelope`, :mod:`~gearmon.diagnostics.kurtogram`,
   :mod:`~gearmon.diagnostics.bearing_diagnosis`: envelope analysis and bearing diagnosis.
@@ -76,6 +79,8 @@ _EXPORTS: dict[str, str] = {
     "CrossCorrelation": "xcorr",
     # features (imports scikit-learn)
     "IndicatorExtractor": "features",
+    "CrackFeatures": "features",
+    "crack_features": "synchronous_features",
     # envelope analysis and bearing diagnosis (another module set)
     "EnvelopeOptions": "envelope",
     "hilbert_envelope": "envelope",
@@ -102,6 +107,7 @@ _SUBMODULES: tuple[str, ...] = (
     "relative",
     "sidebands",
     "spectra",
+    "synchronous_features",
     "trending",
     "tsa",
     "xcorr",

@@ -1,4 +1,8 @@
-"""scikit-learn transformer: vibration records in rows -> one column per indicator.
+"""scikit-learn transformers: vibration records in rows -> one column per indicator or feature.
+
+:class:`CrackFeatures` turns records with their pinion speed into the crack features of
+:mod:`gearmon.diagnostics.synchronous_features` (the classifier's input: only the signal, its
+sample rate and the speed, what ``gearmon predict`` is given).
 
 :class:`IndicatorExtractor` turns a 2-D array of records (one signal per row, all sampled at
 ``fs``) into the time-domain indicators of :mod:`gearmon.diagnostics.indicators` and,
@@ -32,9 +36,10 @@ from sklearn.utils.validation import check_is_fitted, validate_data
 from gearmon.core.kinematics import WHEELS
 from gearmon.diagnostics.gear_metrics import GEAR_METRIC_NAMES, gear_metrics_from_signal
 from gearmon.diagnostics.indicators import INDICATOR_NAMES, time_indicators
+from gearmon.diagnostics.synchronous_features import CRACK_FEATURE_NAMES, crack_features
 from gearmon.errors import ParameterError, check_choice, check_positive
 
-__all__ = ["IndicatorExtractor"]
+__all__ = ["CrackFeatures", "IndicatorExtractor", "with_speed"]
 
 
 class IndicatorExtractor(TransformerMixin, BaseEstimator):
@@ -148,25 +153,79 @@ class IndicatorExtractor(TransformerMixin, BaseEstimator):
         if self.indicators == "gear":
             if speeds is None:
                 speeds = np.full(a.shape[0], float(self.shaft_hz))
-            g = np.array(
-                [
-                    [
-                        gear_metrics_from_signal(
-                            row,
-                            self.fs,
-                            shaft_hz=float(f),
-                            teeth=tuple(self.teeth),
-                            shaft=self.shaft,
-                        ).as_dict()[n]
-                        for n in GEAR_METRIC_NAMES
-                    ]
-                    for row, f in zip(a, speeds, strict=True)
-                ]
-            )
+            rows = []
+            for row, f in zip(a, speeds, strict=True):  # one TSA per record
+                m = gear_metrics_from_signal(
+                    row, self.fs, shaft_hz=float(f), teeth=tuple(self.teeth), shaft=self.shaft
+                ).as_dict()
+                rows.append([m[n] for n in GEAR_METRIC_NAMES])
+            g = np.array(rows)
             out = np.hstack([out, g])
         return out
 
     def get_feature_names_out(self, input_features=None):
         """Names of the output columns (the indicators)."""
+        check_is_fitted(self, "feature_names_out_")
+        return self.feature_names_out_.copy()
+
+
+def with_speed(signals: np.ndarray, shaft_hz: np.ndarray | float) -> np.ndarray:
+    """The input of :class:`CrackFeatures`: each record's pinion speed [Hz] in column 0, its
+    samples after it [shape=(n_records, 1 + n_samples)]."""
+    a = np.asarray(signals, dtype=np.float64)
+    if a.ndim == 1:
+        a = a[None, :]
+    speeds = np.broadcast_to(np.asarray(shaft_hz, dtype=np.float64), (a.shape[0],))
+    return np.hstack([speeds[:, None], a])
+
+
+class CrackFeatures(TransformerMixin, BaseEstimator):
+    """The crack features of each record (:data:`~gearmon.diagnostics.synchronous_features.CRACK_FEATURE_NAMES`).
+
+    Input rows are ``[shaft_hz, x_0, ..., x_{n-1}]`` (:func:`with_speed`): the pinion speed [Hz]
+    and the samples of one record, all at ``fs``. Nothing else about a record reaches the
+    features, so a model trained on them can be applied to any signal with its speed.
+
+    Parameters
+    ----------
+    fs : float
+        Sample rate [Hz] of every record.
+    teeth : int
+        Pinion teeth z1.
+
+    Examples
+    --------
+    >>> fs = 20000.0
+    >>> t = np.arange(20000) / fs
+    >>> X = with_speed(np.sin(2 * np.pi * 900 * t) + 0.01 * np.cos(2 * np.pi * 25 * t), 25.0)
+    >>> CrackFeatures(fs=fs, teeth=36).fit_transform(X).shape
+    (1, 29)
+    """
+
+    def __init__(self, fs: float | None = None, teeth: int | None = None) -> None:
+        self.fs = fs
+        self.teeth = teeth
+
+    def fit(self, X, y=None):
+        """Check the parameters and the layout; ``y`` is ignored."""
+        if self.fs is None or self.teeth is None:
+            raise ParameterError("CrackFeatures needs fs [Hz] and teeth (z1)")
+        check_positive("CrackFeatures fs [Hz]", self.fs)
+        if int(self.teeth) != self.teeth or self.teeth < 1:
+            raise ParameterError(
+                f"CrackFeatures teeth must be a positive integer, got {self.teeth!r}"
+            )
+        validate_data(self, X, reset=True, dtype=np.float64)
+        self.feature_names_out_ = np.asarray(CRACK_FEATURE_NAMES, dtype=object)
+        return self
+
+    def transform(self, X):
+        """Features of each row [shape=(n_records, n_features)]."""
+        check_is_fitted(self, "feature_names_out_")
+        a = validate_data(self, X, reset=False, dtype=np.float64)
+        return crack_features(a[:, 1:], float(self.fs), a[:, 0], int(self.teeth))
+
+    def get_feature_names_out(self, input_features=None):
+        """Names of the output columns."""
         check_is_fitted(self, "feature_names_out_")
         return self.feature_names_out_.copy()

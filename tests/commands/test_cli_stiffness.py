@@ -9,7 +9,6 @@ import pytest
 from numpy.testing import assert_allclose
 
 from gearmon.cli import main
-from gearmon.simulator.seeds import SEED_TABLE2
 
 
 def run_json(capsys, *argv):
@@ -93,16 +92,20 @@ def test_bad_scenario_value(tmp_path, capsys):
     assert "module_mm" in err and "-1.5" in err and err.count("\n") == 1
 
 
+@pytest.mark.slow
 def test_demo_report(tmp_path, capsys):
+    """`gearmon demo`: dataset, relative increments, classifier, report; never overwritten."""
     out = tmp_path / "demo"
-    assert main(["demo", "--output", str(out)]) == 0
+    assert main(["demo", "--output", str(out), "--limit", "40", "--jobs", "2"]) == 0
     text = (out / "report.md").read_text()
     for name in (
-        "tvms_healthy_vs_cracked.png",
-        "table2_comparison.png",
-        "k_mean_vs_crack_depth.png",
+        "spectra_healthy_vs_cracked.png",
+        "relative_increments_vs_depth.png",
+        "confusion_matrix.png",
     ):
         assert (out / name).stat().st_size > 10_000 and name in text
+    assert (out / "model.skops").stat().st_size > 10_000
+    assert "| severe |" in text and "accuracy" in text
     printed = capsys.readouterr().out
-    assert f"{SEED_TABLE2['A'][0]:.2e}" in printed  # the seed's row is shown beside ours
-    assert main(["demo", "--output", str(out)]) == 2  # never overwritten silently
+    assert "1/4 generating 'demo'" in printed and "accuracy" in printed
+    assert main(["demo", "--output", str(out), "--limit", "40"]) == 2  # never overwritten silently

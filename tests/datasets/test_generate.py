@@ -207,3 +207,15 @@ def test_killed_then_resumed_gives_the_same_dataset(serial, tmp_path):
     assert not [p for p in d.rglob(".*") if p.name.endswith((".part", ".part.npy", ".part.json"))]
     meta = json.loads((d / "manifest.json").read_text())
     assert [s["first_index"] for s in meta["shards"]] == [0, 4, 8]
+
+
+@pytest.mark.slow
+def test_relative_directories_with_reused_workers(serial, tmp_path, monkeypatch):
+    """loky reuses its worker processes, whose working directory is the first caller's: a
+    relative DIR must still land where this call is (it once landed in the first's)."""
+    recipe, out = serial
+    for sub in ("first", "second"):
+        (tmp_path / sub).mkdir()
+        monkeypatch.chdir(tmp_path / sub)
+        generate(recipe, "data", jobs=2)
+        _same(out, tmp_path / sub / "data")
