@@ -1,9 +1,9 @@
 """Generate a recipe's records into a dataset directory, on one process, many, or a cluster.
 
 The work is cut into shards of ``shard_records`` consecutive selected records. A shard is one
-task: it builds each record's scenario from the recipe (:meth:`Recipe.scenario`), simulates
-it, and writes the shard's signal file and its metadata sidecar into the directory. The tasks
-run
+task: it builds each record's scenario from the recipe
+(:meth:`~gearmon.datasets.recipe.Recipe.scenario`), simulates it, and writes the shard's signal
+file and its metadata sidecar into the directory. The tasks run
 
 - in this process (``jobs=1``),
 - on ``jobs`` local worker processes (joblib's loky backend: processes, because the
@@ -320,7 +320,7 @@ def generate(
         on its workers instead.
     limit : int, optional
         Only this many records, taken from every stratum in proportion
-        (:meth:`Recipe.select`).
+        (:meth:`~gearmon.datasets.recipe.Recipe.select`).
     overwrite : bool
         Replace a dataset of another recipe or other settings in ``directory``.
     progress : bool, optional

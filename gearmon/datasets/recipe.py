@@ -551,7 +551,7 @@ class Recipe:
 
     def group(self, values: Mapping[str, Any]) -> str:
         """The cross-validation group of a record's varied values: its bin of every
-        :attr:`group_by` entry, as text (``"operation.input_speed_rpm=14|..."``)."""
+        ``group_by`` entry, as text (``"operation.input_speed_rpm=14|..."``)."""
         parts = []
         for key_, width in self.group_by.items():
             if "/" in key_:

@@ -1,0 +1,109 @@
+"""The crack-severity classifier against the ideal detector's bound, on the evaluation set.
+
+Out-of-fold class probabilities of the grouped cross-validation (the same folds as
+``gearmon train``) give: the four-class accuracy on all records and on records at least 2
+points of depth away from every bin edge (5, 25, 50 %), the none-vs-incipient balanced
+accuracy, and the incipient recall at the threshold on P(cracked) that calls at most 5 % of
+the none records cracked; beside each, the bound of :mod:`benchmarks.bench_ideal_detector`
+(read from its results file when present) and the datasets issue's goals.
+
+Run ``python -m benchmarks.bench_classifier --dataset DIR`` on a dataset of
+``crack_severity`` (``gearmon dataset generate crack_severity -o DIR --jobs N``: 8.5 min on 2
+cores); without ``--dataset`` it makes ``--limit`` records first.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+from sklearn.metrics import balanced_accuracy_score
+from sklearn.model_selection import StratifiedGroupKFold
+from threadpoolctl import threadpool_limits
+
+from gearmon.classifier.model import build_pipeline, dataset_features
+from gearmon.datasets.generate import generate
+from gearmon.datasets.recipe import load_recipe
+from gearmon.datasets.store import load
+
+RESULTS = Path(__file__).resolve().parent / "results"
+EDGES = (5.0, 25.0, 50.0)
+
+
+def evaluate(directory: Path, jobs: int = 2, folds: int = 5, seed: int = 0) -> dict:
+    ds = load(directory)
+    meta = ds.metadata
+    X = dataset_features(ds, int(ds.manifest["machine"]["teeth"][0]), jobs=jobs)
+    y = meta["crack_severity"].to_numpy()
+    groups = meta["group"].to_numpy()
+    classes = np.array(sorted(set(y)))
+    proba = np.zeros((len(y), classes.size))
+    model = build_pipeline(ds.fs, 36, n_records=int(len(y) * (folds - 1) / folds)).named_steps[
+        "model"
+    ]
+    split = StratifiedGroupKFold(n_splits=folds, shuffle=True, random_state=seed).split(
+        X, y, groups
+    )
+    with threadpool_limits(1):
+        for tr, te in split:
+            m = model.__class__(**model.get_params()).fit(X[tr], y[tr])
+            proba[te] = m.predict_proba(X[te])
+    pred = classes[np.argmax(proba, axis=1)]
+    depth = meta["crack_depth_percent"].to_numpy()
+    far = np.min(np.abs(depth[:, None] - np.array(EDGES)[None, :]), axis=1) >= 2.0
+    ni = (y == "none") | (y == "incipient")
+    p_cracked = 1 - proba[:, list(classes).index("none")]
+    tau = np.quantile(p_cracked[y == "none"], 0.95)
+    return {
+        "records": len(y),
+        "four_class_accuracy": float(np.mean(pred == y)),
+        "four_class_accuracy_2_points_from_edges": float(np.mean(pred[far] == y[far])),
+        "none_vs_incipient_balanced_accuracy": float(
+            balanced_accuracy_score(
+                y[ni] == "incipient", np.isin(pred[ni], ["incipient", "moderate", "severe"])
+            )
+        ),
+        "incipient_recall_at_5_percent_false_calls": float(
+            np.mean(p_cracked[y == "incipient"] > tau)
+        ),
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--dataset", type=Path)
+    ap.add_argument("--limit", type=int, default=800)
+    ap.add_argument("--jobs", type=int, default=2)
+    args = ap.parse_args(argv)
+    with tempfile.TemporaryDirectory() as tmp:
+        d = args.dataset
+        if d is None:
+            d = Path(tmp) / "cs"
+            generate(load_recipe("crack_severity"), d, jobs=args.jobs, limit=args.limit)
+        ours = evaluate(d, args.jobs)
+    bound_file = RESULTS / "ideal_detector.json"
+    bound = json.loads(bound_file.read_text())["bound"] if bound_file.is_file() else {}
+    goals = {
+        "four_class_accuracy": -0.03,
+        "four_class_accuracy_2_points_from_edges": -0.03,
+        "incipient_recall_at_5_percent_false_calls": -0.05,
+    }
+    print(f"crack-severity classifier, {ours['records']} records, grouped 5-fold CV")
+    print(f"{'figure':<44} {'ours':>6} {'ideal':>6} {'goal':>6}")
+    for k, v in ours.items():
+        if k == "records":
+            continue
+        b = bound.get(k)
+        goal = "" if b is None or k not in goals else f"{b + goals[k]:.3f}"
+        if k == "four_class_accuracy_2_points_from_edges" and b is not None:
+            goal = f"{max(0.95, b + goals[k]):.3f}"
+        print(f"{k:<44} {v:6.3f} {'' if b is None else f'{b:6.3f}':>6} {goal:>6}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
