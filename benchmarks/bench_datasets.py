@@ -14,6 +14,7 @@ Run ``python -m benchmarks.bench_datasets [--records 40]``.
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import statistics
 import sys
@@ -61,7 +62,7 @@ def main(argv: list[str] | None = None) -> int:
         costs, writes = [], []
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
-            for i in sel[:12]:
+            for i in sel[:: max(1, len(sel) // 12)][:12]:  # across the strata
                 t = time.perf_counter()
                 rec = simulate(recipe.scenario(int(i)))
                 x = rec.signal.astype(np.float32)[None, :]
@@ -71,46 +72,53 @@ def main(argv: list[str] | None = None) -> int:
                 writes.append(time.perf_counter() - t)
         median = statistics.median(costs) + statistics.median(writes)
         print(
-            f"one record: {statistics.median(costs) * 1e3:.0f} ms simulation (median of 12), "
+            f"one record: {statistics.median(costs) * 1e3:.0f} ms simulation (median of 12 across "
+            "the strata), "
             f"{statistics.median(writes) * 1e3:.1f} ms writing; {cores} cores"
         )
         n = args.records
-        walls = {}
-        for jobs in (1, 2):
-            walls[f"joblib {jobs}"] = _wall(
-                lambda j=jobs: generate(recipe, tmp / f"j{j}", jobs=j, limit=n)
-            )
-        from distributed import Client, LocalCluster
+        runs = {}
 
-        for workers in (2, 4):
-            walls[f"joblib {workers}"] = walls.get(f"joblib {workers}") or _wall(
-                lambda w=workers: generate(recipe, tmp / f"jj{w}", jobs=w, limit=n)
-            )
-            with (
-                LocalCluster(
-                    n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None
-                ) as cl,
-                Client(cl) as client,
-            ):
-                client.run(warm_up)
-                walls[f"dask {workers}"] = _wall(
-                    lambda c=client, w=workers: generate(
-                        recipe, tmp / f"d{w}", scheduler=c, limit=n
-                    )
-                )
-        for name, w in walls.items():
+        def timed(name, **kw):
+            stamps = []
+            t0 = time.perf_counter()
+            generate(recipe, tmp / name.replace(" ", "_"), limit=n,
+                     on_shard=lambda m: stamps.append((time.perf_counter(), m["records"])), **kw)  # fmt: skip
+            wall = time.perf_counter() - t0
+            # steady state: the records finished after the first shard, over the time between
+            # the first and the last shard (worker start-up and imports left out)
+            after = sum(r for _, r in stamps[1:])
+            steady = after / (stamps[-1][0] - stamps[0][0]) if len(stamps) > 1 else math.nan
+            runs[name] = (wall, steady)
+
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            for jobs in (1, 2, 4):
+                timed(f"joblib {jobs}", jobs=jobs)
+            from distributed import Client, LocalCluster
+
+            for workers in (2, 4):
+                with (
+                    LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                 dashboard_address=None) as cl,
+                    Client(cl) as client,
+                ):  # fmt: skip
+                    client.run(warm_up)
+                    timed(f"dask {workers}", scheduler=client)
+        for name, (wall, steady) in runs.items():
             workers = int(name.split()[-1])
             ideal = min(workers, cores) / median
             print(
-                f"{name:>9}: {n} records in {w:6.1f} s = {n / w:5.2f} records/s; "
-                f"{n / w / ideal:.2f} of min(workers, cores) / median record cost"
+                f"{name:>9}: {n} records, wall {wall:5.1f} s ({n / wall:5.2f} records/s); steady "
+                f"{steady:5.2f} records/s = {steady / ideal:.2f} of min(workers, cores) / median "
+                "record cost (target >= 0.9)"
             )
-        print(f"2 joblib workers / 1: {walls['joblib 1'] / walls['joblib 2']:.2f}x (target >= 1.8)")
+        r1, r2 = runs["joblib 1"][1], runs["joblib 2"][1]
+        print(f"2 joblib workers / 1, steady: {r2 / r1:.2f}x (target >= 1.8)")
         for w in (2, 4):
-            print(
-                f"dask {w} / joblib {w} wall: {walls[f'dask {w}'] / walls[f'joblib {w}']:.3f} (target <= 1.10)"
-            )
-        ds = load(tmp / "j1")
+            ratio = runs[f"joblib {w}"][1] / runs[f"dask {w}"][1]
+            print(f"joblib {w} / dask {w} steady rate: {ratio:.3f} (dask within 10 %: 0.9-1.1)")
+        ds = load(tmp / "joblib_1")
         sig = np.asarray(ds.signals, dtype=np.float64)
         hz = ds.metadata["speed_rpm"].to_numpy() / 60
         crack_features(sig[:2], ds.fs, hz[:2], 36)

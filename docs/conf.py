@@ -44,7 +44,10 @@ numpydoc_xref_param_type = False
 nitpicky = True  # a cross-reference that does not resolve is a warning (-W: an error)
 # no intersphinx (offline): references to other projects' objects cannot resolve
 nitpick_ignore_regex = [
-    (r"py:.*", r"(numpy|scipy|pandas|sklearn|matplotlib|pyarrow|numba|skops|distributed|joblib)\..*"),
+    (
+        r"py:.*",
+        r"(numpy|scipy|pandas|sklearn|matplotlib|pyarrow|numba|skops|distributed|joblib)\..*",
+    ),
     (r"py:.*", r"(tempfile|dataclasses|os|argparse|pathlib|tomllib|json|warnings)\..*"),
 ]
 
