@@ -14,10 +14,8 @@ cores); without ``--dataset`` it makes ``--limit`` records first.
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -25,9 +23,8 @@ from sklearn.metrics import balanced_accuracy_score
 from sklearn.model_selection import StratifiedGroupKFold
 from threadpoolctl import threadpool_limits
 
+from benchmarks.evaluation_set import arguments, evaluation_set
 from gearmon.classifier.model import build_pipeline, dataset_features
-from gearmon.datasets.generate import generate
-from gearmon.datasets.recipe import load_recipe
 from gearmon.datasets.store import load
 
 RESULTS = Path(__file__).resolve().parent / "results"
@@ -74,16 +71,8 @@ def evaluate(directory: Path, jobs: int = 2, folds: int = 5, seed: int = 0) -> d
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--dataset", type=Path)
-    ap.add_argument("--limit", type=int, default=800)
-    ap.add_argument("--jobs", type=int, default=2)
-    args = ap.parse_args(argv)
-    with tempfile.TemporaryDirectory() as tmp:
-        d = args.dataset
-        if d is None:
-            d = Path(tmp) / "cs"
-            generate(load_recipe("crack_severity"), d, jobs=args.jobs, limit=args.limit)
+    args = arguments(__doc__.splitlines()[0], argv)
+    with evaluation_set(args) as d:
         ours = evaluate(d, args.jobs)
     bound_file = RESULTS / "ideal_detector.json"
     bound = json.loads(bound_file.read_text())["bound"] if bound_file.is_file() else {}

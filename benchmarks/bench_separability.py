@@ -12,17 +12,14 @@ Run ``python -m benchmarks.bench_separability [--dataset DIR] [--limit 800]``: w
 
 from __future__ import annotations
 
-import argparse
 import sys
-import tempfile
 from pathlib import Path
 
 import numpy as np
 from sklearn.metrics import roc_auc_score
 
+from benchmarks.evaluation_set import arguments, evaluation_set
 from gearmon.classifier.model import dataset_features
-from gearmon.datasets.generate import generate
-from gearmon.datasets.recipe import load_recipe
 from gearmon.datasets.store import load
 from gearmon.diagnostics.indicators import time_indicators
 from gearmon.diagnostics.synchronous_features import CRACK_FEATURE_NAMES
@@ -52,16 +49,8 @@ def table(directory: Path, jobs: int = 2) -> list[tuple[str, dict[str, float]]]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--dataset", type=Path)
-    ap.add_argument("--limit", type=int, default=800)
-    ap.add_argument("--jobs", type=int, default=2)
-    args = ap.parse_args(argv)
-    with tempfile.TemporaryDirectory() as tmp:
-        d = args.dataset
-        if d is None:
-            d = Path(tmp) / "cs"
-            generate(load_recipe("crack_severity"), d, jobs=args.jobs, limit=args.limit)
+    args = arguments(__doc__.splitlines()[0], argv)
+    with evaluation_set(args) as d:
         rows = table(d, args.jobs)
     print(f"{'indicator':<34} {'AUC none vs incipient':>22} {'moderate':>9} {'severe':>7}")
     for name, s in rows:
