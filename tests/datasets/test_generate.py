@@ -24,6 +24,12 @@ from gearmon.errors import DatasetError
 from gearmon.simulator import simulate
 
 
+@pytest.fixture
+def tiny(tmp_path: Path) -> Path:
+    """The tiny recipe (tests/datasets/tiny_recipe.py) in a temporary directory."""
+    return write_recipe(tmp_path / "recipe")
+
+
 def _same(a: Path, b: Path) -> None:
     """Two dataset directories hold the same bytes (signals, metadata, sidecars, manifest)."""
     names = sorted(p.relative_to(a).as_posix() for p in a.rglob("*") if p.is_file())

@@ -17,6 +17,12 @@ from gearmon.simulator import load_scenario, simulate
 from gearmon.simulator.simulation.labels import crack_severity
 
 
+@pytest.fixture
+def tiny(tmp_path: Path) -> Path:
+    """The tiny recipe (tests/datasets/tiny_recipe.py) in a temporary directory."""
+    return write_recipe(tmp_path / "recipe")
+
+
 def _with(tmp_path: Path, old: str, new: str) -> Path:
     text = RECIPE.replace(old, new)
     assert text != RECIPE

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -21,10 +22,28 @@ from gearmon.classifier.model import (
     save_model,
     train,
 )
-from gearmon.datasets.store import Dataset
+from gearmon.datasets.generate import generate
+from gearmon.datasets.recipe import load_recipe
+from gearmon.datasets.store import Dataset, load
 from gearmon.errors import OutputError
 
+# the tiny recipe of the dataset tests (tests/datasets/tiny_recipe.py)
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "datasets"))
+from tiny_recipe import BASE, RECIPE, write_recipe
+
 pytestmark = pytest.mark.slow
+
+CLASSES = RECIPE.replace("n_records = 5", "n_records = 20").replace(
+    "uniform = [5.0, 70.0]", "uniform = [50.0, 65.0]"
+)
+
+
+@pytest.fixture(scope="module")
+def small_dataset(tmp_path_factory):
+    d = tmp_path_factory.mktemp("classifier")
+    recipe = load_recipe(write_recipe(d / "recipe", CLASSES, BASE.replace("0.05", "0.2")))
+    generate(recipe, d / "data", jobs=2)
+    return load(d / "data")
 
 
 @pytest.fixture(scope="module")
