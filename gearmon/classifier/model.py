@@ -3,17 +3,22 @@
 The model is a scikit-learn :class:`~sklearn.pipeline.Pipeline`:
 
 1. :class:`gearmon.diagnostics.features.CrackFeatures`: each record's pinion-synchronous
-   features from its samples and its speed only (what ``predict`` is given);
-2. a :class:`~sklearn.ensemble.HistGradientBoostingClassifier` (or ``...Regressor`` for
+   features and TSA difference signal from its samples and its speed only (what ``predict``
+   is given);
+2. :class:`gearmon.diagnostics.features.TemplateMatch`: the crack's signature learnt from the
+   training records of the moderate and severe classes, one template per 50 rpm of speed, and
+   each record's best match with it (a matched filter over the unknown tooth and phase);
+3. a :class:`~sklearn.ensemble.HistGradientBoostingClassifier` (or ``...Regressor`` for
    ``crack_depth_percent``): trees need no scaling, take NaN features (a harmonic above
    Nyquist) natively, and fit the interactions of speed and load with the features.
 
 Cross-validation is grouped (:class:`~sklearn.model_selection.StratifiedGroupKFold`, or
 :class:`~sklearn.model_selection.GroupKFold` for a regression), each group one bin of the
 recipe's ``group_by`` over the drawn operating values, so no test condition is seen in
-training. The feature stage has no fitted state, so the features are computed once per record
-and the folds refit the model stage only: the same scores as cross-validating the whole
-pipeline, at a fifth of the cost.
+training. The first stage's only fitted value is the TSA length (from the slowest speed, no
+label), so it runs once per record and every fold refits the template and model stages on
+its training records only: the scores of cross-validating the whole pipeline, at a fraction
+of the cost.
 
 Model files are written with skops (:func:`skops.io.dump`), never pickle: :func:`load_model`
 refuses a file holding any type outside :data:`TRUSTED` (a foreign or tampered file is not
@@ -44,6 +49,7 @@ from typing import Any
 import numpy as np
 import skops.io as sio
 from joblib import Parallel, delayed
+from sklearn.base import clone
 from sklearn.ensemble import HistGradientBoostingClassifier, HistGradientBoostingRegressor
 from sklearn.inspection import permutation_importance
 from sklearn.metrics import (
@@ -61,8 +67,12 @@ from threadpoolctl import threadpool_limits
 from gearmon import __version__
 from gearmon.core.files import atomic_path, check_output
 from gearmon.datasets.store import Dataset
-from gearmon.diagnostics.features import CrackFeatures, with_speed
-from gearmon.diagnostics.synchronous_features import CRACK_FEATURE_NAMES
+from gearmon.diagnostics.features import CrackFeatures, TemplateMatch, with_speed
+from gearmon.diagnostics.synchronous_features import (
+    CRACK_FEATURE_NAMES,
+    TEMPLATE_FEATURE_NAMES,
+    samples_per_revolution,
+)
 from gearmon.errors import GearmonError
 
 __all__ = [
@@ -96,6 +106,7 @@ G = 9.80665
 TRUSTED = frozenset(
     {
         "gearmon.diagnostics.features.CrackFeatures",
+        "gearmon.diagnostics.features.TemplateMatch",
         "sklearn.pipeline.Pipeline",
         "sklearn.preprocessing._label.LabelEncoder",
         "sklearn.ensemble._hist_gradient_boosting.gradient_boosting.HistGradientBoostingClassifier",
@@ -221,36 +232,47 @@ def build_pipeline(
     n / 20 (at least 2) below, so that a small dataset (the demo's 160) still splits.
     """
     leaf = int(max(2, min(20, n_records // 20)))
+    template = TemplateMatch() if kind == "classification" else TemplateMatch(strong=())
     if kind == "classification":
         model = HistGradientBoostingClassifier(
             random_state=seed, class_weight="balanced", min_samples_leaf=leaf
         )
     else:
         model = HistGradientBoostingRegressor(random_state=seed, min_samples_leaf=leaf)
-    return Pipeline([("features", CrackFeatures(fs=fs, teeth=teeth)), ("model", model)])
-
-
-def _features_block(signals: np.ndarray, fs: float, shaft_hz: np.ndarray, teeth: int) -> np.ndarray:
-    return (
-        CrackFeatures(fs=fs, teeth=teeth)
-        .fit(with_speed(signals[:1], shaft_hz[:1]))
-        .transform(with_speed(signals, shaft_hz))
+    return Pipeline(
+        [
+            ("features", CrackFeatures(fs=fs, teeth=teeth, difference=True)),
+            ("template", template),
+            ("model", model),
+        ]
     )
+
+
+def _features_block(
+    signals: np.ndarray, fs: float, shaft_hz: np.ndarray, teeth: int, m: int
+) -> np.ndarray:
+    stage = CrackFeatures(fs=fs, teeth=teeth, difference=True).fit(
+        with_speed(signals[:1], shaft_hz[:1])
+    )
+    stage.samples_per_rev_ = m  # the dataset's M (from its slowest record), for every block
+    return stage.transform(with_speed(signals, shaft_hz))
 
 
 def dataset_features(
-    dataset: Dataset, teeth: int, *, jobs: int = 1, batch: int = 200
+    dataset: Dataset, teeth: int, *, jobs: int = 1, batch: int = 200, difference: bool = False
 ) -> np.ndarray:
-    """The crack features of every record of ``dataset`` (rows in index order)."""
+    """The crack features of every record of ``dataset`` (rows in index order), and with
+    ``difference`` each record's TSA difference signal after them (the first stage's output)."""
     hz = dataset.metadata["speed_rpm"].to_numpy(dtype=np.float64) / 60.0
-    starts = range(0, len(dataset), batch)
+    m = samples_per_revolution(dataset.fs, float(hz.min()))
     parts = Parallel(n_jobs=jobs)(
         delayed(_features_block)(
-            dataset.signals[s : s + batch], dataset.fs, hz[s : s + batch], teeth
+            dataset.signals[s : s + batch], dataset.fs, hz[s : s + batch], teeth, m
         )
-        for s in starts
+        for s in range(0, len(dataset), batch)
     )
-    return np.vstack(parts)
+    out = np.vstack(parts)
+    return out if difference else out[:, : len(CRACK_FEATURE_NAMES)]
 
 
 def _unit(name: str) -> tuple[str, str]:
@@ -284,7 +306,8 @@ def train(
     seed : int
         The trees' random state and the fold shuffle's.
     features : numpy.ndarray, optional
-        Precomputed :func:`dataset_features` (rows in index order).
+        Precomputed ``dataset_features(dataset, teeth, difference=True)`` (rows in index
+        order).
 
     Returns
     -------
@@ -322,10 +345,16 @@ def _train(dataset, target, folds, jobs, seed, features):
         classes = tuple(sorted(set(y)))
         if len(classes) < 2:
             raise ModelError(f"target {target!r} has one class only ({classes[0]!r})")
-    X = dataset_features(dataset, teeth[0], jobs=jobs) if features is None else features
+    X = (
+        dataset_features(dataset, teeth[0], jobs=jobs, difference=True)
+        if features is None
+        else features
+    )
+    if X.shape[1] <= len(CRACK_FEATURE_NAMES):
+        raise ModelError("precomputed features must carry the difference signals (difference=True)")
     fs = dataset.fs
     pipe = build_pipeline(fs, teeth[0], kind, seed, n_records=int(len(y) * (folds - 1) / folds))
-    model = pipe.named_steps["model"]
+    template, model = pipe.named_steps["template"], pipe.named_steps["model"]
     if kind == "classification":
         splitter = StratifiedGroupKFold(n_splits=folds, shuffle=True, random_state=seed)
         split = splitter.split(X, y, groups)
@@ -334,13 +363,17 @@ def _train(dataset, target, folds, jobs, seed, features):
     oof = np.empty(len(y), dtype=object if kind == "classification" else np.float64)
     importances = []
     for train_idx, test_idx in split:
-        m = model.__class__(**model.get_params()).fit(X[train_idx], y[train_idx])
-        oof[test_idx] = m.predict(X[test_idx])
+        # the template and the trees of this fold learn from its training records only
+        t = clone(template).fit(X[train_idx], y[train_idx])
+        z_train, z_test = t.transform(X[train_idx]), t.transform(X[test_idx])
+        m = clone(model).fit(z_train, y[train_idx])
+        oof[test_idx] = m.predict(z_test)
         imp = permutation_importance(
-            m, X[test_idx], y[test_idx], n_repeats=3, random_state=seed, n_jobs=1
+            m, z_test, y[test_idx], n_repeats=3, random_state=seed, n_jobs=1
         )
         importances.append(imp.importances_mean)
-    imp = dict(zip(CRACK_FEATURE_NAMES, np.mean(importances, axis=0).tolist(), strict=True))
+    names = (*CRACK_FEATURE_NAMES, *TEMPLATE_FEATURE_NAMES)
+    imp = dict(zip(names, np.mean(importances, axis=0).tolist(), strict=True))
     imp = dict(sorted(imp.items(), key=lambda kv: -kv[1]))
     common = {
         "target": target,
@@ -373,16 +406,20 @@ def _train(dataset, target, folds, jobs, seed, features):
             importance=imp,
             predictions=oof,
         )
-    # the saved model: the whole pipeline fitted on every record (features recomputed by it)
-    pipe.named_steps["features"].fit(with_speed(dataset.signals[:1], 1.0))
-    pipe.named_steps["model"].fit(X, y)
+    # the saved model: the whole pipeline fitted on every record (the first stage's M is the
+    # dataset's, from its slowest record, as in dataset_features)
+    hz = meta["speed_rpm"].to_numpy(dtype=np.float64) / 60.0
+    first = pipe.named_steps["features"]
+    first.fit(with_speed(dataset.signals[:1], float(hz.min())))
+    template.fit(X, y)
+    model.fit(template.transform(X), y)
     speeds = meta["speed_rpm"].to_numpy(dtype=np.float64)
     window = man["signal"]["samples"] / fs
     info = ModelInfo(
         target=target,
         kind=kind,
         classes=classes,
-        features=CRACK_FEATURE_NAMES,
+        features=(*CRACK_FEATURE_NAMES, *TEMPLATE_FEATURE_NAMES),
         gearmon_version=__version__,
         recipe=str(man.get("recipe", "")),
         recipe_sha256=str(man["identity"]["recipe_sha256"]),
@@ -515,13 +552,13 @@ def predict_windows(
     rows = x[: k * n].reshape(k, n)
     feats = model.pipeline.named_steps["features"]
     pipe = model.pipeline
-    if n != feats.n_features_in_ - 1:
-        # another window length than trained: a fresh feature stage of that length
-        feats = CrackFeatures(fs=fs, teeth=info.teeth[0]).fit(with_speed(rows[:1], rpm / 60.0))
-        pipe = Pipeline([("features", feats), ("model", model.pipeline.named_steps["model"])])
-    elif float(fs) != float(feats.fs):
-        feats = CrackFeatures(fs=fs, teeth=info.teeth[0]).fit(with_speed(rows[:1], rpm / 60.0))
-        pipe = Pipeline([("features", feats), ("model", model.pipeline.named_steps["model"])])
+    if n != feats.n_features_in_ - 1 or float(fs) != float(feats.fs):
+        # another window length or rate than trained: a first stage of that input, with the
+        # trained TSA length (the template is defined on it)
+        fresh = clone(feats).set_params(fs=float(fs)).fit(with_speed(rows[:1], rpm / 60.0))
+        fresh.samples_per_rev_ = feats.samples_per_rev_
+        fresh.feature_names_out_ = feats.feature_names_out_
+        pipe = Pipeline([("features", fresh), *list(model.pipeline.steps)[1:]])
     X = with_speed(rows, rpm / 60.0)
     out = []
     if info.kind == "classification":

@@ -36,10 +36,17 @@ from sklearn.utils.validation import check_is_fitted, validate_data
 from gearmon.core.kinematics import WHEELS
 from gearmon.diagnostics.gear_metrics import GEAR_METRIC_NAMES, gear_metrics_from_signal
 from gearmon.diagnostics.indicators import INDICATOR_NAMES, time_indicators
-from gearmon.diagnostics.synchronous_features import CRACK_FEATURE_NAMES, crack_features
+from gearmon.diagnostics.synchronous_features import (
+    CRACK_FEATURE_NAMES,
+    TEMPLATE_FEATURE_NAMES,
+    crack_features,
+    fit_templates,
+    samples_per_revolution,
+    template_statistics,
+)
 from gearmon.errors import ParameterError, check_choice, check_positive
 
-__all__ = ["CrackFeatures", "IndicatorExtractor", "with_speed"]
+__all__ = ["CrackFeatures", "IndicatorExtractor", "TemplateMatch", "with_speed"]
 
 
 class IndicatorExtractor(TransformerMixin, BaseEstimator):
@@ -192,6 +199,14 @@ class CrackFeatures(TransformerMixin, BaseEstimator):
         Sample rate [Hz] of every record.
     teeth : int
         Pinion teeth z1.
+    difference : bool
+        Append each record's TSA difference signal (``samples_per_rev_`` columns) for
+        :class:`TemplateMatch`.
+
+    Attributes
+    ----------
+    samples_per_rev_ : int
+        M of every TSA: the smallest power of two >= fs / (slowest speed seen in ``fit``).
 
     Examples
     --------
@@ -202,12 +217,15 @@ class CrackFeatures(TransformerMixin, BaseEstimator):
     (1, 29)
     """
 
-    def __init__(self, fs: float | None = None, teeth: int | None = None) -> None:
+    def __init__(
+        self, fs: float | None = None, teeth: int | None = None, difference: bool = False
+    ) -> None:
         self.fs = fs
         self.teeth = teeth
+        self.difference = difference
 
     def fit(self, X, y=None):
-        """Check the parameters and the layout; ``y`` is ignored."""
+        """Check the parameters and the layout, fix M from the slowest speed; ``y`` is ignored."""
         if self.fs is None or self.teeth is None:
             raise ParameterError("CrackFeatures needs fs [Hz] and teeth (z1)")
         check_positive("CrackFeatures fs [Hz]", self.fs)
@@ -215,15 +233,100 @@ class CrackFeatures(TransformerMixin, BaseEstimator):
             raise ParameterError(
                 f"CrackFeatures teeth must be a positive integer, got {self.teeth!r}"
             )
-        validate_data(self, X, reset=True, dtype=np.float64)
-        self.feature_names_out_ = np.asarray(CRACK_FEATURE_NAMES, dtype=object)
+        a = validate_data(self, X, reset=True, dtype=np.float64)
+        slowest = float(np.min(a[:, 0]))
+        check_positive("CrackFeatures shaft speed [Hz] (column 0)", slowest)
+        self.samples_per_rev_ = samples_per_revolution(float(self.fs), slowest)
+        names = list(CRACK_FEATURE_NAMES)
+        if self.difference:
+            names += [f"difference_{i}" for i in range(self.samples_per_rev_)]
+        self.feature_names_out_ = np.asarray(names, dtype=object)
         return self
 
     def transform(self, X):
-        """Features of each row [shape=(n_records, n_features)]."""
+        """Features of each row [shape=(n_records, n_features)] (and the difference signals)."""
         check_is_fitted(self, "feature_names_out_")
         a = validate_data(self, X, reset=False, dtype=np.float64)
-        return crack_features(a[:, 1:], float(self.fs), a[:, 0], int(self.teeth))
+        out = crack_features(
+            a[:, 1:], float(self.fs), a[:, 0], int(self.teeth),
+            samples_per_rev=self.samples_per_rev_, difference=bool(self.difference),
+        )  # fmt: skip
+        return np.hstack(out) if self.difference else out
+
+    def get_feature_names_out(self, input_features=None):
+        """Names of the output columns."""
+        check_is_fitted(self, "feature_names_out_")
+        return self.feature_names_out_.copy()
+
+
+class TemplateMatch(TransformerMixin, BaseEstimator):
+    """Learn the crack's signature from the training records; score every record against it.
+
+    Input: :class:`CrackFeatures` with ``difference=True`` (the features, then the TSA
+    difference signal). ``fit`` takes the records whose label is one of ``strong`` (or, for a
+    numeric target, at least ``strong_depth_percent``) and builds one template per speed bin
+    (:func:`~gearmon.diagnostics.synchronous_features.fit_templates`); ``transform`` returns the
+    features followed by :data:`~gearmon.diagnostics.synchronous_features.TEMPLATE_FEATURE_NAMES`
+    (:func:`~gearmon.diagnostics.synchronous_features.template_statistics`), the difference
+    signal dropped. With fewer than 5 such records the two columns are NaN.
+
+    Parameters
+    ----------
+    strong : tuple of str
+        Labels of clearly cracked records (default the moderate and severe classes).
+    strong_depth_percent : float
+        For a numeric target (crack depth [%]): the least depth of a template record.
+    bin_rpm : float
+        Width of the speed bins [rev/min].
+    """
+
+    def __init__(
+        self,
+        strong: tuple[str, ...] = ("moderate", "severe"),
+        strong_depth_percent: float = 25.0,
+        bin_rpm: float = 50.0,
+    ) -> None:
+        self.strong = strong
+        self.strong_depth_percent = strong_depth_percent
+        self.bin_rpm = bin_rpm
+
+    _N = len(CRACK_FEATURE_NAMES)
+    _SPEED = CRACK_FEATURE_NAMES.index("shaft_hz")
+
+    def fit(self, X, y=None):
+        """Templates from the rows of strongly cracked records (needs ``y``)."""
+        a = validate_data(self, X, reset=True, dtype=np.float64, ensure_all_finite="allow-nan")
+        if a.shape[1] <= self._N:
+            raise ParameterError("TemplateMatch needs CrackFeatures(difference=True) before it")
+        if y is None:
+            raise ParameterError("TemplateMatch learns its templates from labels: fit(X, y)")
+        labels = np.asarray(y)
+        if labels.dtype.kind in "fiu":
+            strong = labels >= float(self.strong_depth_percent)
+        else:
+            strong = np.isin(labels.astype(str), list(self.strong))
+        self.centres_hz_ = np.zeros(0)
+        self.templates_ = np.zeros((0, a.shape[1] - self._N))
+        if np.count_nonzero(strong) >= 5:
+            self.centres_hz_, self.templates_ = fit_templates(
+                a[strong, self._N :], a[strong, self._SPEED], bin_hz=float(self.bin_rpm) / 60.0
+            )
+        self.feature_names_out_ = np.asarray(
+            [*CRACK_FEATURE_NAMES, *TEMPLATE_FEATURE_NAMES], dtype=object
+        )
+        return self
+
+    def transform(self, X):
+        """The features and the two template statistics [shape=(n, 31)]."""
+        check_is_fitted(self, "feature_names_out_")
+        a = validate_data(self, X, reset=False, dtype=np.float64, ensure_all_finite="allow-nan")
+        if self.templates_.shape[0] == 0:
+            stats = np.full((a.shape[0], len(TEMPLATE_FEATURE_NAMES)), np.nan)
+        else:
+            stats = template_statistics(
+                a[:, self._N :], a[:, self._SPEED], self.centres_hz_, self.templates_
+            )
+        return np.hstack([a[:, : self._N], stats])
 
     def get_feature_names_out(self, input_features=None):
         """Names of the output columns."""

@@ -29,10 +29,12 @@ on the load, the speed and the sensor's gain:
   relative to the structure's modes).
 
 Angular resampling: the record is upsampled four times by zero-padding its FFT (band-limited,
-exact for content below fs / 2), then read at the angles of M equal steps per revolution by
-linear interpolation, M the smallest power of two >= fs / f_shaft (the interpolation error is
-below 1e-3 relative for content below fs / 2 on the 4x grid). At constant speed; a record with
-a run-up needs a tachometer (not taken here).
+exact for a periodic record), then read at the angles of M equal steps per revolution by
+linear interpolation, M the smallest power of two >= fs / f_shaft (or one M for all records).
+Linear reading on the 4x grid errs by about (pi f / (4 fs))^2 / 2 of a component at f: 0.5 %
+at fs / 8, 1.9 % at fs / 4, 7.7 % at fs / 2 (tested); the features are ratios read the same
+way for every record. At constant speed; a record with a run-up needs a tachometer (not
+taken here).
 
 References
 ----------
@@ -53,7 +55,16 @@ from gearmon.diagnostics.indicators import time_indicators
 from gearmon.diagnostics.tsa import separate_components
 from gearmon.errors import SignalError
 
-__all__ = ["CRACK_FEATURE_NAMES", "MESH_HARMONICS", "UPSAMPLE", "crack_features"]
+__all__ = [
+    "CRACK_FEATURE_NAMES",
+    "MESH_HARMONICS",
+    "TEMPLATE_FEATURE_NAMES",
+    "UPSAMPLE",
+    "crack_features",
+    "fit_templates",
+    "samples_per_revolution",
+    "template_statistics",
+]
 
 #: mesh harmonics whose sidebands and amplitude are features
 MESH_HARMONICS = 5
@@ -87,6 +98,10 @@ CRACK_FEATURE_NAMES: tuple[str, ...] = (
 )
 
 
+#: the statistics of :func:`template_statistics`
+TEMPLATE_FEATURE_NAMES = ("template_snr", "template_correlation")
+
+
 def _kurt(y: np.ndarray, k: int = 4) -> float:
     d = y - y.mean()
     v = float(np.mean(d * d))
@@ -98,7 +113,12 @@ def _crest(y: np.ndarray) -> float:
     return float(np.max(np.abs(y))) / r if r > 0 else math.nan
 
 
-def _tsa(x: np.ndarray, fs: float, f: float) -> np.ndarray:
+def samples_per_revolution(fs: float, f: float) -> int:
+    """M, the smallest power of two >= fs / f: angular samples per revolution of a shaft at f."""
+    return int(2 ** math.ceil(math.log2(fs / f - 1e-9)))
+
+
+def _tsa(x: np.ndarray, fs: float, f: float, m: int | None = None) -> np.ndarray:
     """The pinion's TSA: FFT upsampling, linear reading at M angles per revolution, mean."""
     n = x.size
     n_rev = math.floor(n / fs * f * (1 - 1e-12))
@@ -106,7 +126,7 @@ def _tsa(x: np.ndarray, fs: float, f: float) -> np.ndarray:
         raise SignalError(
             f"record of {n / fs:.6g} s is shorter than one pinion revolution ({1 / f:.6g} s)"
         )
-    m = int(2 ** math.ceil(math.log2(fs / f - 1e-9)))
+    m = samples_per_revolution(fs, f) if m is None else int(m)
     up = np.fft.irfft(np.fft.rfft(x), n * UPSAMPLE) * UPSAMPLE
     pos = (np.arange(n_rev * m) / m) * (fs * UPSAMPLE / f)  # positions on the upsampled grid
     pos = np.minimum(pos, up.size - 1)
@@ -114,8 +134,10 @@ def _tsa(x: np.ndarray, fs: float, f: float) -> np.ndarray:
     return grid.reshape(n_rev, m).mean(axis=0)
 
 
-def _record_features(x: np.ndarray, fs: float, f: float, z: int) -> list[float]:
-    avg = _tsa(x, fs, f)
+def _record_features(
+    x: np.ndarray, fs: float, f: float, z: int, m: int | None
+) -> tuple[list[float], np.ndarray]:
+    avg = _tsa(x, fs, f, m)
     m = avg.size
     if MESH_HARMONICS * z + SIDEBANDS > m // 2:
         harmonics = max(0, (m // 2 - SIDEBANDS) // z)
@@ -158,7 +180,7 @@ def _record_features(x: np.ndarray, fs: float, f: float, z: int) -> list[float]:
         mesh.append(float(amp[c]) / std if std > 0 else math.nan)
     rms_reg = float(np.sqrt(np.mean(reg * reg)))
     var_x = float(np.var(x))
-    return [
+    feats = [
         float(np.ptp(avg)) / mesh_sum if mesh_sum > 0 else math.nan,
         _kurt(diff),
         _kurt(diff, 6),
@@ -175,11 +197,18 @@ def _record_features(x: np.ndarray, fs: float, f: float, z: int) -> list[float]:
         *mesh,
         float(np.var(avg)) / var_x if var_x > 0 else math.nan,
     ]
+    return feats, diff
 
 
 def crack_features(
-    signals: np.ndarray, fs: float, shaft_hz: np.ndarray | float, teeth: int
-) -> np.ndarray:
+    signals: np.ndarray,
+    fs: float,
+    shaft_hz: np.ndarray | float,
+    teeth: int,
+    *,
+    samples_per_rev: int | None = None,
+    difference: bool = False,
+) -> np.ndarray | tuple[np.ndarray, np.ndarray]:
     """The crack features (:data:`CRACK_FEATURE_NAMES`, module docstring) of each record.
 
     Parameters
@@ -192,11 +221,17 @@ def crack_features(
         Pinion (input) shaft speed of each record [Hz], constant over the record.
     teeth : int
         Pinion teeth z1.
+    samples_per_rev : int, optional
+        M of every record's TSA (default: :func:`samples_per_revolution` of each record's speed).
+    difference : bool
+        Also return each record's TSA difference signal (needs one M for all records).
 
     Returns
     -------
     numpy.ndarray [shape=(n_records, len(CRACK_FEATURE_NAMES))]
         NaN where a feature is undefined (a constant record, a harmonic above Nyquist).
+    numpy.ndarray [shape=(n_records, M)]
+        With ``difference``: the difference signals (Lebold et al. 2000) of the records' TSAs.
 
     Examples
     --------
@@ -225,10 +260,106 @@ def crack_features(
     with np.errstate(divide="ignore"):
         log_rms = np.where(t.rms > 0, np.log10(np.where(t.rms > 0, t.rms, 1.0)), np.nan)
     head = np.column_stack([log_rms, t.kurtosis, t.skewness, t.crest_factor, t.impulse_factor])
-    body = np.array(
-        [
-            _record_features(row - row.mean(), float(fs), float(f), z)
-            for row, f in zip(a, speeds, strict=True)
-        ]
+    if difference and samples_per_rev is None:
+        raise SignalError("difference signals need one samples_per_rev for every record")
+    done = [
+        _record_features(row - row.mean(), float(fs), float(f), z, samples_per_rev)
+        for row, f in zip(a, speeds, strict=True)
+    ]
+    out = np.hstack([head, np.array([d[0] for d in done]), speeds[:, None]])
+    if difference:
+        return out, np.array([d[1] for d in done])
+    return out
+
+
+def _aligned_mean(diff: np.ndarray, spec: np.ndarray, iterations: int = 3) -> np.ndarray:
+    """The unit-norm mean of the rows of ``diff``, each circularly shifted to best match it:
+    started from each row's largest local energy (one tooth period), refined by
+    cross-correlation with the running mean."""
+    m = diff.shape[1]
+    w = max(3, m // 36) | 1
+    kernel = np.ones(w) / w
+    half = w // 2
+    local = np.array([np.convolve(np.r_[r[-half:], r, r[:half]], kernel, "valid") for r in diff**2])
+    shifts = np.argmax(local, axis=1)
+    for it in range(iterations + 1):
+        t = np.mean([np.roll(r, -s) for r, s in zip(diff, shifts, strict=True)], axis=0)
+        if it == iterations:
+            break
+        xc = np.fft.irfft(spec * np.conj(np.fft.rfft(t))[None, :], n=m, axis=1)
+        shifts = np.argmax(xc, axis=1)
+    norm_t = np.linalg.norm(t)
+    return t / norm_t if norm_t > 0 else t
+
+
+def fit_templates(
+    diff: np.ndarray, shaft_hz: np.ndarray, *, bin_hz: float = 50.0 / 60.0, least: int = 5
+) -> tuple[np.ndarray, np.ndarray]:
+    """The crack's signature in the TSA difference signal, learnt from cracked records.
+
+    The signature of a root crack keeps its shape from 5 to 50 % depth (correlation of the
+    noise-free signatures above 0.97: ``benchmarks/bench_ideal_detector.py``) but not its
+    position (the cracked tooth and the start angle are unknown) nor, across speeds, its
+    angular extent (the structure's response is fixed in time). So the records are binned by
+    speed (``bin_hz``, default 50 rpm) and, per bin of at least ``least`` records, the
+    difference signals are aligned (:func:`_aligned_mean`) and averaged.
+
+    Parameters
+    ----------
+    diff : numpy.ndarray [shape=(n, M)]
+        Difference signals of clearly cracked records.
+    shaft_hz : numpy.ndarray [shape=(n,)]
+        Their pinion speeds [Hz].
+
+    Returns
+    -------
+    centres : numpy.ndarray [shape=(k,)]
+        The speed bins' mean speeds [Hz].
+    templates : numpy.ndarray [shape=(k, M)]
+        Unit-norm templates.
+    """
+    d = np.asarray(diff, dtype=np.float64)
+    f = np.asarray(shaft_hz, dtype=np.float64)
+    if d.ndim != 2 or d.shape[0] != f.size or d.shape[0] < least:
+        raise SignalError(f"templates need at least {least} difference signals with their speeds")
+    bins = np.floor((f - f.min()) / bin_hz).astype(int)
+    centres, temps = [], []
+    for b in np.unique(bins):
+        sel = bins == b
+        if np.count_nonzero(sel) < least:
+            continue
+        centres.append(float(f[sel].mean()))
+        temps.append(_aligned_mean(d[sel], np.fft.rfft(d[sel], axis=1)))
+    if not temps:  # too few per bin: one template of all
+        centres, temps = [float(f.mean())], [_aligned_mean(d, np.fft.rfft(d, axis=1))]
+    return np.array(centres), np.array(temps)
+
+
+def template_statistics(
+    diff: np.ndarray, shaft_hz: np.ndarray, centres: np.ndarray, templates: np.ndarray
+) -> np.ndarray:
+    """The best match of each difference signal with the template of the nearest speed.
+
+    A matched filter with unknown position (a generalised likelihood-ratio test over all
+    circular shifts): ``template_snr`` is the largest circular cross-correlation over its
+    robust noise level (median absolute value / 0.6745 over the shifts);
+    ``template_correlation`` the same largest value over the signal's norm.
+
+    Returns
+    -------
+    numpy.ndarray [shape=(n, 2)]
+        Columns :data:`TEMPLATE_FEATURE_NAMES`.
+    """
+    d = np.asarray(diff, dtype=np.float64)
+    f = np.asarray(shaft_hz, dtype=np.float64)
+    k = np.argmin(np.abs(f[:, None] - np.asarray(centres)[None, :]), axis=1)
+    xc = np.fft.irfft(
+        np.fft.rfft(d, axis=1) * np.conj(np.fft.rfft(templates, axis=1))[k], n=d.shape[1], axis=1
     )
-    return np.hstack([head, body, speeds[:, None]])
+    best = xc.max(axis=1)
+    noise = np.median(np.abs(xc), axis=1) / 0.6745
+    norm_d = np.linalg.norm(d, axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.column_stack(
+            [np.where(noise > 0, best / noise, np.nan), np.where(norm_d > 0, best / norm_d, np.nan)]
+        )

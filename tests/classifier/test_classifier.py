@@ -48,7 +48,7 @@ def small_dataset(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def trained(small_dataset):
-    X = dataset_features(small_dataset, 36)
+    X = dataset_features(small_dataset, 36, difference=True)
     model, report = train(small_dataset, "crack_severity", folds=4, features=X)
     return X, model, report
 
