@@ -560,7 +560,7 @@ class Recipe:
             else:
                 v = _scalar(self._value_of(key_, values))
             parts.append(f"{key_}={math.floor(v / width)}")
-        return "|".join(parts)
+        return "|".join(parts) or "all"  # no bins: one group
 
 
 def _scalar(v: Any) -> float:
