@@ -302,7 +302,8 @@ def fit_templates(
     position (the cracked tooth and the start angle are unknown) nor, across speeds, its
     angular extent (the structure's response is fixed in time). So the records are binned by
     speed (``bin_hz``, default 50 rpm) and, per bin of at least ``least`` records, the
-    difference signals are aligned (:func:`_aligned_mean`) and averaged.
+    difference signals are aligned (each shifted to its largest local energy, then three rounds
+    of cross-correlation with their running mean) and averaged.
 
     Parameters
     ----------
