@@ -19,13 +19,10 @@ import sys
 from pathlib import Path
 
 import numpy as np
-from sklearn.base import clone
 from sklearn.metrics import balanced_accuracy_score
-from sklearn.model_selection import StratifiedGroupKFold
-from threadpoolctl import threadpool_limits
 
 from benchmarks.evaluation_set import arguments, evaluation_set
-from gearmon.classifier.model import build_pipeline, dataset_features
+from gearmon.classifier.model import train
 from gearmon.datasets.store import load
 
 RESULTS = Path(__file__).resolve().parent / "results"
@@ -35,21 +32,10 @@ EDGES = (5.0, 25.0, 50.0)
 def evaluate(directory: Path, jobs: int = 2, folds: int = 5, seed: int = 0) -> dict:
     ds = load(directory)
     meta = ds.metadata
-    X = dataset_features(ds, int(ds.manifest["machine"]["teeth"][0]), jobs=jobs, difference=True)
+    _, rep = train(ds, "crack_severity", folds=folds, jobs=jobs, seed=seed)
     y = meta["crack_severity"].to_numpy()
-    groups = meta["group"].to_numpy()
-    classes = np.array(sorted(set(y)))
-    proba = np.zeros((len(y), classes.size))
-    pipe = build_pipeline(ds.fs, 36, n_records=int(len(y) * (folds - 1) / folds))
-    template, model = pipe.named_steps["template"], pipe.named_steps["model"]
-    split = StratifiedGroupKFold(n_splits=folds, shuffle=True, random_state=seed).split(
-        X, y, groups
-    )
-    with threadpool_limits(1):
-        for tr, te in split:  # as gearmon train: template and trees from the training folds
-            t = clone(template).fit(X[tr], y[tr])
-            m = clone(model).fit(t.transform(X[tr]), y[tr])
-            proba[te] = m.predict_proba(t.transform(X[te]))
+    classes = np.array(rep.classes)
+    proba = rep.probabilities
     pred = classes[np.argmax(proba, axis=1)]
     depth = meta["crack_depth_percent"].to_numpy()
     far = np.min(np.abs(depth[:, None] - np.array(EDGES)[None, :]), axis=1) >= 2.0

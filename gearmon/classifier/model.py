@@ -66,6 +66,7 @@ from threadpoolctl import threadpool_limits
 
 from gearmon import __version__
 from gearmon.core.files import atomic_path, check_output
+from gearmon.core.units import STANDARD_GRAVITY, quantity_of
 from gearmon.datasets.store import Dataset
 from gearmon.diagnostics.features import CrackFeatures, TemplateMatch, with_speed
 from gearmon.diagnostics.synchronous_features import (
@@ -99,7 +100,7 @@ TARGETS = {
     "crack_depth_percent": "regression",
 }
 #: standard gravity [m/s^2] (a signal in g is converted)
-G = 9.80665
+G = STANDARD_GRAVITY
 #: the only types a model file may hold: :func:`load_model` reads the file's skops schema and
 #: refuses any other type before anything is loaded (skops itself trusts every scikit-learn
 #: estimator by default; a gearmon model never holds another)
@@ -207,11 +208,13 @@ class TrainingReport:
     cv_r2: float = math.nan
     importance: Mapping[str, float] = field(default_factory=dict)
     predictions: Any = None  # out-of-fold predictions, in record order
+    probabilities: Any = None  # out-of-fold class probabilities (columns: classes)
 
     def as_dict(self) -> dict[str, Any]:
         """Plain values (``--json``); the out-of-fold predictions left out."""
         d = dataclasses.asdict(self)
         d.pop("predictions")
+        d.pop("probabilities")
         return d
 
 
@@ -251,11 +254,8 @@ def build_pipeline(
 def _features_block(
     signals: np.ndarray, fs: float, shaft_hz: np.ndarray, teeth: int, m: int
 ) -> np.ndarray:
-    stage = CrackFeatures(fs=fs, teeth=teeth, difference=True).fit(
-        with_speed(signals[:1], shaft_hz[:1])
-    )
-    stage.samples_per_rev_ = m  # the dataset's M (from its slowest record), for every block
-    return stage.transform(with_speed(signals, shaft_hz))
+    stage = CrackFeatures(fs=fs, teeth=teeth, difference=True, samples_per_rev=m)
+    return stage.fit_transform(with_speed(signals, shaft_hz))
 
 
 def dataset_features(
@@ -273,14 +273,6 @@ def dataset_features(
     )
     out = np.vstack(parts)
     return out if difference else out[:, : len(CRACK_FEATURE_NAMES)]
-
-
-def _unit(name: str) -> tuple[str, str]:
-    if name.endswith("_m_s2"):
-        return "acceleration", "m/s2"
-    if name.endswith("_g"):
-        return "acceleration", "g"
-    return "other", name.rsplit("_", 1)[-1]
 
 
 def train(
@@ -329,7 +321,7 @@ def _train(dataset, target, folds, jobs, seed, features):
     teeth = tuple(int(z) for z in machine.get("teeth", (0, 0)))
     if teeth[0] < 1:
         raise ModelError(f"dataset {dataset.directory}: the manifest names no gear teeth")
-    quantity, unit = _unit(dataset.signal_name)
+    quantity, unit = quantity_of(dataset.signal_name) or ("unknown", "")
     if quantity != "acceleration":
         raise ModelError(
             f"dataset signal {dataset.signal_name!r} is not an acceleration: the classifier is "
@@ -361,6 +353,7 @@ def _train(dataset, target, folds, jobs, seed, features):
     else:
         split = GroupKFold(n_splits=folds).split(X, y, groups)
     oof = np.empty(len(y), dtype=object if kind == "classification" else np.float64)
+    proba = np.zeros((len(y), len(classes))) if kind == "classification" else None
     importances = []
     for train_idx, test_idx in split:
         # the template and the trees of this fold learn from its training records only
@@ -368,6 +361,9 @@ def _train(dataset, target, folds, jobs, seed, features):
         z_train, z_test = t.transform(X[train_idx]), t.transform(X[test_idx])
         m = clone(model).fit(z_train, y[train_idx])
         oof[test_idx] = m.predict(z_test)
+        if proba is not None:  # columns in the order of ``classes``, whichever the fold saw
+            cols = [classes.index(str(c)) for c in m.classes_]
+            proba[np.ix_(test_idx, cols)] = m.predict_proba(z_test)
         imp = permutation_importance(
             m, z_test, y[test_idx], n_repeats=3, random_state=seed, n_jobs=1
         )
@@ -397,6 +393,7 @@ def _train(dataset, target, folds, jobs, seed, features):
             ),
             importance=imp,
             predictions=oof.astype(str),
+            probabilities=proba,
         )
     else:
         report = TrainingReport(
@@ -409,8 +406,7 @@ def _train(dataset, target, folds, jobs, seed, features):
     # the saved model: the whole pipeline fitted on every record (the first stage's M is the
     # dataset's, from its slowest record, as in dataset_features)
     hz = meta["speed_rpm"].to_numpy(dtype=np.float64) / 60.0
-    first = pipe.named_steps["features"]
-    first.fit(with_speed(dataset.signals[:1], float(hz.min())))
+    pipe.named_steps["features"].fit(with_speed(dataset.signals[:1], float(hz.min())))
     template.fit(X, y)
     model.fit(template.transform(X), y)
     speeds = meta["speed_rpm"].to_numpy(dtype=np.float64)
@@ -555,9 +551,8 @@ def predict_windows(
     if n != feats.n_features_in_ - 1 or float(fs) != float(feats.fs):
         # another window length or rate than trained: a first stage of that input, with the
         # trained TSA length (the template is defined on it)
-        fresh = clone(feats).set_params(fs=float(fs)).fit(with_speed(rows[:1], rpm / 60.0))
-        fresh.samples_per_rev_ = feats.samples_per_rev_
-        fresh.feature_names_out_ = feats.feature_names_out_
+        fresh = clone(feats).set_params(fs=float(fs), samples_per_rev=feats.samples_per_rev_)
+        fresh.fit(with_speed(rows[:1], rpm / 60.0))
         pipe = Pipeline([("features", fresh), *list(model.pipeline.steps)[1:]])
     X = with_speed(rows, rpm / 60.0)
     out = []

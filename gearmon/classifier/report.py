@@ -13,6 +13,7 @@ from gearmon.classifier.model import TrainingReport
 from gearmon.core.figures import pyplot, save_figure
 from gearmon.datasets.store import Dataset
 from gearmon.diagnostics.indicators import time_indicators
+from gearmon.diagnostics.relative import relative_increment
 from gearmon.errors import GearmonError
 from gearmon.simulator.simulation.labels import SEVERITY_EDGES_PERCENT
 
@@ -107,10 +108,14 @@ def relative_increment_table(dataset: Dataset) -> pd.DataFrame:
             "crack_severity": meta["crack_severity"].to_numpy(),
         }
     )
+    values = {name: np.asarray(ind[name]) for name in SEED_INDICATORS}
+    baseline = {name: float(np.mean(v[healthy])) for name, v in values.items()}
+    rows = [
+        relative_increment({name: v[i] for name, v in values.items()}, baseline)
+        for i in range(len(meta))
+    ]
     for name in SEED_INDICATORS:
-        x = np.asarray(ind[name])
-        x0 = float(np.mean(x[healthy]))
-        out[name] = (x - x0) / x0
+        out[name] = [r[name] for r in rows]
     return out
 
 

@@ -41,20 +41,19 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def _unit(name: str, given: str | None) -> str:
     from gearmon.classifier.model import ModelError
+    from gearmon.core.units import quantity_of
 
-    suffix = {"_m_s2": "m/s2", "_g": "g"}
-    found = next((u for s, u in suffix.items() if name.endswith(s)), None)
+    said = quantity_of(name)
     if given is not None:
         return given
-    if found is None:
-        other = ("_m", "_m_s", "_rad", "_n", "_v")
-        if name.endswith(other):
-            raise ModelError(
-                f"signal column {name!r} is not an acceleration (its unit suffix): the model "
-                "classifies accelerometer signals"
-            )
+    if said is None:
         raise ModelError(f"signal column {name!r} names no unit: give --unit g or --unit m/s2")
-    return found
+    if said[0] != "acceleration":
+        raise ModelError(
+            f"signal column {name!r} is not an acceleration (its unit suffix says {said[0]}): "
+            "the model classifies accelerometer signals"
+        )
+    return said[1]
 
 
 def run(args: argparse.Namespace) -> int:

@@ -87,7 +87,6 @@ from gearmon.simulator.scenario import (
     scenario_from_dict,
     scenario_tables,
 )
-from gearmon.simulator.simulation.labels import bearing_defect, condition, faults
 
 __all__ = [
     "DEFAULT_GROUP_BY",
@@ -543,11 +542,6 @@ class Recipe:
             **self.overrides(index),
         }
         return tomli_w.dumps(doc)
-
-    def labels(self, scenario: Scenario) -> dict[str, Any]:
-        """The labels of a record's scenario that need no simulation."""
-        return {"condition": condition(scenario), "faults": "+".join(faults(scenario)) or "none",
-                "bearing_defect": bearing_defect(scenario)}  # fmt: skip
 
     def group(self, values: Mapping[str, Any]) -> str:
         """The cross-validation group of a record's varied values: its bin of every

@@ -202,11 +202,14 @@ class CrackFeatures(TransformerMixin, BaseEstimator):
     difference : bool
         Append each record's TSA difference signal (``samples_per_rev_`` columns) for
         :class:`TemplateMatch`.
+    samples_per_rev : int, optional
+        M of every TSA; default the smallest power of two >= fs / (slowest speed seen in
+        ``fit``).
 
     Attributes
     ----------
     samples_per_rev_ : int
-        M of every TSA: the smallest power of two >= fs / (slowest speed seen in ``fit``).
+        The M in use.
 
     Examples
     --------
@@ -218,11 +221,16 @@ class CrackFeatures(TransformerMixin, BaseEstimator):
     """
 
     def __init__(
-        self, fs: float | None = None, teeth: int | None = None, difference: bool = False
+        self,
+        fs: float | None = None,
+        teeth: int | None = None,
+        difference: bool = False,
+        samples_per_rev: int | None = None,
     ) -> None:
         self.fs = fs
         self.teeth = teeth
         self.difference = difference
+        self.samples_per_rev = samples_per_rev
 
     def fit(self, X, y=None):
         """Check the parameters and the layout, fix M from the slowest speed; ``y`` is ignored."""
@@ -236,7 +244,10 @@ class CrackFeatures(TransformerMixin, BaseEstimator):
         a = validate_data(self, X, reset=True, dtype=np.float64)
         slowest = float(np.min(a[:, 0]))
         check_positive("CrackFeatures shaft speed [Hz] (column 0)", slowest)
-        self.samples_per_rev_ = samples_per_revolution(float(self.fs), slowest)
+        m = self.samples_per_rev
+        self.samples_per_rev_ = (
+            samples_per_revolution(float(self.fs), slowest) if m is None else int(m)
+        )
         names = list(CRACK_FEATURE_NAMES)
         if self.difference:
             names += [f"difference_{i}" for i in range(self.samples_per_rev_)]

@@ -13,10 +13,13 @@ from __future__ import annotations
 import io
 import math
 import os
+import warnings
 
 import numpy as np
 from hypothesis import HealthCheck, settings
 from hypothesis import strategies as st
+
+from gearmon.errors import GearmonError, GearmonWarning
 
 #: examples per fuzz test
 EXAMPLES = int(os.environ.get("GEARMON_FUZZ_EXAMPLES", "200"))
@@ -173,3 +176,15 @@ def toml_value() -> st.SearchStrategy:
         ),
         max_leaves=6,
     )
+
+
+def strict(call):
+    """Run ``call``; the package's errors are an answer (``None``), anything else escapes, and
+    every warning but the package's own is an error."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        warnings.simplefilter("ignore", GearmonWarning)
+        try:
+            return call()
+        except GearmonError:
+            return None

@@ -11,18 +11,16 @@ from __future__ import annotations
 
 import itertools
 import math
-import warnings
 
 import numpy as np
 import pytest
-from hostile import FUZZ, csv_text, junk_bytes, npy_bytes, parquet_bytes
+from hostile import FUZZ, csv_text, junk_bytes, npy_bytes, parquet_bytes, strict
 from hypothesis import given
 from hypothesis import strategies as st
 
 from gearmon.core import formats
 from gearmon.diagnostics import io
 from gearmon.diagnostics.relative import read_baseline_table
-from gearmon.errors import GearmonError, GearmonWarning
 
 _COUNTER = itertools.count()
 # a file left open (a reader not closed on an error) is reported when collected: make it fail
@@ -42,17 +40,6 @@ def _file(folder, suffix: str, data: bytes):
     path = folder / f"f{next(_COUNTER)}{suffix}"
     path.write_bytes(data)
     return path
-
-
-def _strict(call):
-    """Run ``call``; the package's errors are an answer, anything else escapes."""
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        warnings.simplefilter("ignore", GearmonWarning)
-        try:
-            return call()
-        except GearmonError:
-            return None
 
 
 FILES = st.one_of(
@@ -76,12 +63,12 @@ RATES = st.one_of(
 @given(file=FILES)
 def test_read_columns(folder, file):
     path = _file(folder, *file)
-    cols = _strict(lambda: formats.read_columns(path))
+    cols = strict(lambda: formats.read_columns(path))
     if cols is not None:
         assert cols and len({v.size for v in cols.values()}) == 1
         for v in cols.values():
             assert v.dtype == np.float64 and np.all(np.isfinite(v))
-    kept = _strict(lambda: formats.read_columns(path, allow_missing=True))
+    kept = strict(lambda: formats.read_columns(path, allow_missing=True))
     if kept is not None:
         assert all(v.dtype == np.float64 for v in kept.values())
 
@@ -90,7 +77,7 @@ def test_read_columns(folder, file):
 @given(file=FILES, fs=RATES, column=COLUMNS, time_column=TIME_COLUMNS)
 def test_read_signal(folder, file, fs, column, time_column):
     path = _file(folder, *file)
-    sig = _strict(lambda: io.read_signal(path, fs=fs, column=column, time_column=time_column))
+    sig = strict(lambda: io.read_signal(path, fs=fs, column=column, time_column=time_column))
     if sig is not None:
         assert sig.x.dtype == np.float64 and sig.x.ndim == 1 and sig.x.size >= 1
         assert np.all(np.isfinite(sig.x))
@@ -115,7 +102,7 @@ def test_streamed_windows(folder, file, fs, column, window_s, overlap):
                                       window_s=window_s, overlap=overlap))  # fmt: skip
         return n, wins
 
-    out = _strict(stream)
+    out = strict(stream)
     if out is not None:
         n, wins = out
         assert n >= 1
@@ -127,7 +114,7 @@ def test_streamed_windows(folder, file, fs, column, window_s, overlap):
 @given(file=FILES, as_json=st.booleans(), text=st.text(max_size=80))
 def test_baseline_tables(folder, file, as_json, text):
     path = _file(folder, ".json", text.encode()) if as_json else _file(folder, *file)
-    table = _strict(lambda: read_baseline_table(path))
+    table = strict(lambda: read_baseline_table(path))
     if table is not None:
         assert table and all(math.isfinite(v) for v in table.values())
 
@@ -143,7 +130,7 @@ def test_records_and_sidecars(folder, data, sidecar):
     path = _file(folder, ".csv", data)
     side = path.with_suffix(".json")
     side.write_bytes(sidecar.encode() if isinstance(sidecar, str) else sidecar)
-    out = _strict(lambda: read_record(path))
+    out = strict(lambda: read_record(path))
     if out is not None:
         cols, meta = out
         assert isinstance(meta, dict) and cols

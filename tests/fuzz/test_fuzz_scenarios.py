@@ -12,14 +12,12 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import math
-import warnings
 
 import pytest
-from hostile import FUZZ, junk_bytes, toml_value
+from hostile import FUZZ, junk_bytes, strict, toml_value
 from hypothesis import given
 from hypothesis import strategies as st
 
-from gearmon.errors import GearmonError, GearmonWarning
 from gearmon.simulator import sections
 from gearmon.simulator.scenario import Scenario, load_scenario, scenario_from_dict
 
@@ -91,20 +89,10 @@ def _check(scenario: Scenario) -> None:
     assert all(math.isfinite(v) for v in numbers(scenario.to_dict()))
 
 
-def _strict(call):
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        warnings.simplefilter("ignore", GearmonWarning)
-        try:
-            return call()
-        except GearmonError:
-            return None
-
-
 @FUZZ
 @given(t=tables())
 def test_scenario_from_dict(t):
-    s = _strict(lambda: scenario_from_dict(t, name="fuzz"))
+    s = strict(lambda: scenario_from_dict(t, name="fuzz"))
     if s is not None:
         _check(s)
 
@@ -166,7 +154,7 @@ def test_load_scenario_files(tmp_path_factory, t, base, mangle, junk, cut):
     data = {"none": text.encode(), "truncate": text.encode()[:cut], "junk": junk,
             "utf16": text.encode("utf-16")}[mangle]  # fmt: skip
     path.write_bytes(data)
-    s = _strict(lambda: load_scenario(path))
+    s = strict(lambda: load_scenario(path))
     if s is not None:
         _check(s)
 
@@ -180,6 +168,6 @@ def test_load_scenario_files(tmp_path_factory, t, base, mangle, junk, cut):
     )
 )  # fmt: skip
 def test_load_scenario_by_name(name):
-    s = _strict(lambda: load_scenario(name))
+    s = strict(lambda: load_scenario(name))
     if s is not None:
         assert isinstance(s, Scenario) and dataclasses.is_dataclass(s)
