@@ -116,10 +116,14 @@ def test_no_import_cycle():
             if len(comp) > 1:
                 cycles.append(sorted(comp))
 
-    sys.setrecursionlimit(max(sys.getrecursionlimit(), 10_000))
-    for v in GRAPH:
-        if v not in index:
-            strong(v)
+    limit = sys.getrecursionlimit()
+    sys.setrecursionlimit(max(limit, 10_000))
+    try:  # restored: a raised limit lets later tests' deep-nesting refusals pass unseen
+        for v in GRAPH:
+            if v not in index:
+                strong(v)
+    finally:
+        sys.setrecursionlimit(limit)
     assert cycles == []
 
 
@@ -130,6 +134,7 @@ def test_no_import_cycle():
         ("gearmon.diagnostics", ("gearmon.simulator", "gearmon.commands", "gearmon.cli")),
         ("gearmon.core", ("gearmon.simulator", "gearmon.diagnostics", "gearmon.commands",
                           "gearmon.cli")),
+        ("gearmon.datasets", ("gearmon.commands", "gearmon.cli", "gearmon.classifier")),
     ],
 )  # fmt: skip
 def test_layers_import_downward(importer, forbidden):

@@ -10,6 +10,9 @@ field names are exactly the table's keys (the registry of tables and the metadat
     [stiffness], [operation], [load], [sensor], [dynamics], [shaft_crack], [backlash]
                                 -> Scenario.section("operation") ...
 
+or, for a bearing test rig instead of gears, ``[bearing_rig]`` with one ``[bearing]`` and a
+``[sensor]`` (no ``[gear_pair]``; :attr:`Scenario.kind` tells them apart).
+
 Rules, the same for every table:
 
 - an unknown key is rejected, naming the nearest valid key;
@@ -86,8 +89,8 @@ class Scenario:
     ----------
     name : str
         The file's stem, or the ``name`` key.
-    gear_pair : GearPair
-        The ``[gear_pair]`` table.
+    gear_pair : GearPair or None
+        The ``[gear_pair]`` table; ``None`` for a ``[bearing_rig]`` scenario.
     cracks : tuple of Crack
         The ``[[crack]]`` tables, in file order.
     bearings : tuple of Bearing
@@ -102,7 +105,7 @@ class Scenario:
     """
 
     name: str
-    gear_pair: GearPair
+    gear_pair: GearPair | None = None
     cracks: tuple[Crack, ...] = ()
     bearings: tuple[Bearing, ...] = ()
     path: Path | None = None
@@ -112,7 +115,12 @@ class Scenario:
     def __post_init__(self) -> None:
         # the checks that span tables live here, so a scenario built in code or by replace()
         # is held to the same rules as one read from a file
-        if not isinstance(self.gear_pair, GearPair):
+        rig = "bearing_rig" in self._tables
+        if rig and self.gear_pair is not None:
+            raise ScenarioError(
+                "a scenario has a [gear_pair] or a [bearing_rig] (a bearing test rig), not both"
+            )
+        if not rig and not isinstance(self.gear_pair, GearPair):
             raise ScenarioError(
                 f"gear_pair must be a GearPair, got {type(self.gear_pair).__name__}"
             )
@@ -127,10 +135,50 @@ class Scenario:
                 raise ScenarioError(
                     f"[{name}] must be a {spec.cls.__name__} table, got {type(value).__name__}"
                 )
+        if rig:
+            self._check_rig()
+            return
         check_crack_teeth(self.cracks, self.gear_pair.teeth, where="[[crack]]", error=ScenarioError)
         operation = self._tables.get("operation")
         if operation is not None:
             operation.check_torques(self.gear_pair.teeth)
+
+    def _check_rig(self) -> None:
+        """The rules of a ``[bearing_rig]`` scenario: one bearing, no gear tables."""
+        gear_tables = [n for n in self._tables if n not in sections.RIG_TABLES]
+        if self.cracks:
+            gear_tables.insert(0, "crack")
+        if gear_tables:
+            raise ScenarioError(
+                f"a [bearing_rig] scenario has no gears: remove [{gear_tables[0]}] (its tables: "
+                + ", ".join(f"[{t}]" for t in sections.RIG_TABLES)
+                + ")"
+            )
+        if len(self.bearings) != 1 or self.bearings[0].gear != "pinion":
+            raise ScenarioError(
+                "a [bearing_rig] scenario needs exactly one [bearing] (gear = 'pinion', the "
+                f"rig's journal), got {len(self.bearings)}"
+            )
+        sensor = self._tables.get("sensor")
+        if sensor is None:
+            return
+        if sensor.location is not None and sensor.location not in sections.RIG_LOCATIONS:
+            raise ScenarioError(
+                f"sensor location {sensor.location!r} is not on the bearing rig; choose from "
+                + ", ".join(sections.RIG_LOCATIONS)
+            )
+        for c in sensor.channels:
+            if not any(c.startswith(f"{loc}_") for loc in sections.RIG_LOCATIONS):
+                raise ScenarioError(
+                    f"sensor channels entry {c!r} is not on the bearing rig; the rig records "
+                    + ", ".join(f"{loc}_<quantity>" for loc in sections.RIG_LOCATIONS)
+                )
+
+    @property
+    def kind(self) -> str:
+        """``"gear_pair"`` (a spur pair and its supports) or ``"bearing_rig"`` (a bearing test
+        rig, :class:`~gearmon.simulator.sections.BearingRig`)."""
+        return "gear_pair" if self.gear_pair is not None else "bearing_rig"
 
     def section(self, name: str) -> Any:
         """The ``[name]`` table: the file's, else its defaults, else ``None``.
@@ -149,6 +197,8 @@ class Scenario:
         """
         spec = _single_table(name)
         value = self._tables.get(name)
+        if value is None and self.gear_pair is None and name not in sections.RIG_TABLES:
+            return None  # a bearing rig has no gear tables, not even their defaults
         return spec.defaults() if value is None else value
 
     def replace(self, **changes: Any) -> Scenario:
@@ -179,6 +229,8 @@ class Scenario:
         if self.description:
             out["description"] = self.description
         for spec in sections.table_specs():
+            if self.gear_pair is None and spec.name not in sections.RIG_TABLES:
+                continue
             if spec.attribute is not None:
                 value = getattr(self, spec.attribute)
             else:
@@ -493,8 +545,10 @@ def scenario_from_dict(
     singles: dict[str, Any] = {}
     for key, spec in specs.items():
         if key not in tables:
-            if spec.required:
-                raise ScenarioError(f"{where}: missing table [{key}]")
+            if spec.required and "bearing_rig" not in tables:  # a rig has no gear pair
+                raise ScenarioError(
+                    f"{where}: missing table [{key}] (or [bearing_rig], a bearing test rig)"
+                )
             continue
         value = tables[key]
         if spec.form == "table" or (spec.form == "table_or_array" and not isinstance(value, list)):

@@ -39,8 +39,11 @@ __all__ = [
     "LOAD_KINDS",
     "LOCATIONS",
     "QUANTITIES",
+    "RIG_LOCATIONS",
+    "RIG_TABLES",
     "STIFFNESS_METHODS",
     "Backlash",
+    "BearingRig",
     "Dynamics",
     "KeySpec",
     "Load",
@@ -509,6 +512,10 @@ class Sensor:
         defect, the pinion's when both or neither have one.
     noise_snr_db : float, optional
         Additive Gaussian noise with 10 log10(var(signal) / var(noise)) = noise_snr_db.
+    noise_rms_si : float, optional
+        Additive Gaussian noise of this standard deviation [the primary channel's SI unit]
+        instead (a background whose level does not follow the signal's); not with
+        ``noise_snr_db``.
     seed : int
         Seed of the noise generator (and, through its children, of the bearing jitter).
     tachometer : bool
@@ -544,6 +551,15 @@ class Sensor:
         high=200.0,
         doc="additive Gaussian noise at this SNR, 10 log10(var(signal) / var(noise)); none if absent",
     )
+    noise_rms_si: float | None = key(
+        None,
+        unit="SI",
+        low=0.0,
+        doc="additive Gaussian noise of this standard deviation, in the primary channel's SI "
+        "unit (m/s^2, m/s or m); instead of noise_snr_db",
+        source="a choice: a background of its own level, as a machine's other vibration is, "
+        "independent of the fault's",
+    )
     seed: int = key(
         0, unit="", kind="int", low=0, doc="seed of the noise; its children seed the bearing jitter"
     )
@@ -559,6 +575,11 @@ class Sensor:
 
     def __post_init__(self) -> None:
         check_keys(self)
+        if self.noise_snr_db is not None and self.noise_rms_si is not None:
+            raise ScenarioError(
+                "sensor takes noise_snr_db or noise_rms_si (a noise relative to the signal or "
+                "of its own level), not both"
+            )
         chans = self.channels
         if not isinstance(chans, list | tuple):
             raise ScenarioError(f"sensor channels must be a list of names, got {chans!r}")
@@ -712,3 +733,71 @@ class Backlash:
     def half_width(self) -> float:
         """The half-width in effect [m]: 0 when disabled."""
         return self.half_width_um * 1e-6 if self.enabled else 0.0
+
+
+#: the tables a ``[bearing_rig]`` scenario may have (every other table describes the gears)
+RIG_TABLES = ("bearing_rig", "bearing", "sensor")
+#: the sensor locations of the rig: its journal (the ``pinion`` node, x and y) and the housing
+#: (y, the direction of the radial load)
+RIG_LOCATIONS = ("pinion_housing", "pinion_x", "pinion_y")
+
+
+@register("bearing_rig")
+@dataclass(frozen=True)
+class BearingRig:
+    """``[bearing_rig]``: a bearing test rig instead of a gear pair.
+
+    A journal of mass ``journal_mass_kg`` under a constant radial load, turning at
+    ``shaft_speed_rpm`` in the scenario's one ``[bearing]`` (the nonlinear rolling bearing,
+    with its defect if any), whose outer race sits in the housing mode of that table
+    (``housing_frequency_hz``, ``housing_damping_ratio``, ``housing_mass_kg``): the rig of
+    :func:`gearmon.simulator.bearings.rig.simulate_bearing_rig`, after Sawalhi & Randall (2008).
+    A scenario with this table has no ``[gear_pair]``, ``[[crack]]`` or other gear table; its
+    ``[sensor]`` records the housing (default) or the journal.
+
+    Parameters
+    ----------
+    shaft_speed_rpm : float
+        Shaft (inner-ring) speed [rev/min].
+    radial_load_n : float
+        Constant radial load on the journal [N], along -y.
+    journal_mass_kg : float
+        Mass of the journal [kg].
+    min_internal_rate_hz : float
+        Least integration rate [Hz]; the rate is the smallest multiple of the output rate at
+        or above this and 20 x the housing frequency.
+    settling_time_s : float
+        Simulated and discarded before the record [s]: the journal and the housing start at
+        their static equilibrium, so only the first impacts' ring-down is left out.
+    """
+
+    shaft_speed_rpm: float = key(
+        unit="rev/min", low=0.0, low_inclusive=False, high=60_000.0,
+        doc="shaft (inner-ring) speed",
+    )  # fmt: skip
+    radial_load_n: float = key(
+        1000.0, unit="N", low=0.0, low_inclusive=False, high=1e6,
+        doc="constant radial load on the journal, along -y",
+        source="assumed (the CWRU rig's bearing load is not published): about the static "
+        "load of a 2 hp motor's rotor and coupling on its drive-end bearing",
+    )  # fmt: skip
+    journal_mass_kg: float = key(
+        0.5, unit="kg", low=0.0, low_inclusive=False,
+        doc="mass of the journal on the bearing",
+        source="assumed: about the seed pinion's disc mass (the rig's default)",
+    )  # fmt: skip
+    min_internal_rate_hz: float = key(
+        200e3, unit="Hz", low=10e3, high=10e6,
+        doc="least integration rate (also at least 20 x the housing frequency)",
+        source="convergence at 12 kHz out, 3 kHz housing, inner defect: waveform 1.2 %, RMS "
+        "0.3 % from a 4x finer rate (17 % and 1 % at 100 kHz); "
+        "tests/simulator/simulation/test_rig_scenario.py",
+    )  # fmt: skip
+    settling_time_s: float = key(
+        0.02, unit="s", low=0.0, high=10.0,
+        doc="simulated and discarded before the record",
+        source="a choice: 20 ms is 40 housing time constants at 3 kHz and 5 % damping",
+    )  # fmt: skip
+
+    def __post_init__(self) -> None:
+        check_keys(self)

@@ -28,6 +28,14 @@ pytestmark = [
 ]
 _COUNTER = itertools.count()
 BASE = load_scenario("bearing_outer").to_dict()  # every table, every key, valid values
+#: a bearing rig: the other kind of scenario
+RIG_BASE = scenario_from_dict(
+    {
+        "bearing_rig": {"shaft_speed_rpm": 1797.0},
+        "bearing": {"defect": {"location": "inner"}},
+        "sensor": {"sample_rate_hz": 12000.0, "duration_s": 0.1, "noise_rms_si": 1.0},
+    }
+).to_dict()
 
 
 def _keys(name: str) -> list[str]:
@@ -42,8 +50,9 @@ def _keys(name: str) -> list[str]:
 @st.composite
 def tables(draw) -> dict:
     """A valid scenario with some keys changed, some tables dropped or doubled, junk added."""
+    base = draw(st.sampled_from([BASE, RIG_BASE]))
     out = {k: (dict(v) if isinstance(v, dict) else [dict(x) for x in v] if isinstance(v, list) else v)
-           for k, v in BASE.items()}  # fmt: skip
+           for k, v in base.items()}  # fmt: skip
     names = [s.name for s in sections.table_specs()]
     for _ in range(draw(st.integers(1, 4))):
         action = draw(st.sampled_from(["value", "value", "value", "drop", "unknown", "shape"]))

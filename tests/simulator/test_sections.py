@@ -20,7 +20,7 @@ from gearmon.simulator.sections import KeySpec, key_specs, table_spec, table_spe
 
 EXPECTED_TABLES = {
     "gear_pair", "crack", "bearing", "stiffness", "operation", "load", "sensor", "dynamics",
-    "shaft_crack", "backlash",
+    "shaft_crack", "backlash", "bearing_rig",
 }  # fmt: skip
 
 
@@ -113,6 +113,7 @@ def _valid_kwargs(name: str) -> dict:
         "operation": {"input_speed_rpm": 1500.0, "load_torque_nm": 250.0},
         "sensor": {"sample_rate_hz": 20e3, "duration_s": 1.0},
         "shaft_crack": {"shaft_diameter_mm": 20.0, "span_mm": 100.0, "depth_ratio": 0.2},
+        "bearing_rig": {"shaft_speed_rpm": 1797.0},
     }.get(name, {})  # fmt: skip
 
 

@@ -56,6 +56,10 @@ class RigResponse:
         Newton iterations of each step.
     params, jitter : ndarray
         The kernel arrays used.
+    damping : float
+        The bearing damping c_b used [N s/m].
+    radial_stiffness : float
+        Tangent radial stiffness of the healthy bearing at the load [N/m].
     initial_state : ndarray, shape (4,)
         q at t = 0 [m] (velocities and accelerations start at zero).
     """
@@ -66,6 +70,8 @@ class RigResponse:
     newton_iterations: np.ndarray
     params: np.ndarray
     jitter: np.ndarray
+    damping: float
+    radial_stiffness: float
     initial_state: np.ndarray
 
 
@@ -143,6 +149,8 @@ def simulate_bearing_rig(
         newton_iterations=iters,
         params=ka.params,
         jitter=ka.jitter,
+        damping=float(ka.damping),
+        radial_stiffness=float(ka.radial_stiffness),
         initial_state=q0,
     )
 

@@ -3,7 +3,8 @@
 Owns the plan of a run, its named steps from the scenario's tables to the Newmark problem
 (:mod:`.plan`), the run and the record it gives (:mod:`.run`), the acquisition (anti-alias
 filter, decimation, noise: :mod:`.acquisition`), the record and its files (:mod:`.record`) and the
-labels and metadata (:mod:`.labels`). May import everything below it in
+labels and metadata (:mod:`.labels`), and the record of a ``[bearing_rig]`` scenario
+(:mod:`.rig`). May import everything below it in
 :mod:`gearmon.simulator`; the commands import it, never the other way.
 """
 
@@ -16,6 +17,7 @@ __all__, __getattr__, __dir__ = lazy_exports(
         "plan_run": "plan",
         "run_plan": "run",
         "simulate": "run",
+        "simulate_rig": "rig",
         "Record": "record",
         "condition": "labels",
         "faults": "labels",

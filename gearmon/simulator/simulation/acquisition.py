@@ -24,20 +24,29 @@ Oppenheim, A. V. & Schafer, R. W. (2010). Discrete-Time Signal Processing, 3rd e
 from __future__ import annotations
 
 import functools
+import math
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 import scipy.fft
 import scipy.signal
 
 from gearmon.errors import ParameterError, check_range
+from gearmon.simulator.simulation.record import CHANNEL_UNITS
 
 __all__ = [
+    "TACHOMETER_CHANNEL",
     "add_noise",
+    "add_sensor_outputs",
     "decimate",
     "decimation_filter",
+    "difference",
     "margin",
 ]
 
+#: the tachometer channel's name (5 V for the first 10 % of every revolution)
+TACHOMETER_CHANNEL = f"tachometer_{CHANNEL_UNITS['tachometer']}"
 PASSBAND = 0.45  # passband edge / fs_out
 STOPBAND = 0.5  # stopband edge / fs_out
 ATTENUATION_DB = 100.0
@@ -148,16 +157,24 @@ def _filter_response(factor: int, n_fft: int) -> np.ndarray:
 
 
 def add_noise(
-    x: np.ndarray, snr_db: float, *, rng: np.random.Generator | int | None = None
+    x: np.ndarray,
+    snr_db: float | None = None,
+    *,
+    rms: float | None = None,
+    rng: np.random.Generator | int | None = None,
 ) -> np.ndarray:
-    """``x`` plus white Gaussian noise with ``10 log10(var(x) / var(noise)) = snr_db``.
+    """``x`` plus white Gaussian noise with ``10 log10(var(x) / var(noise)) = snr_db``, or of
+    standard deviation ``rms`` (one of the two).
 
     Parameters
     ----------
     x : ndarray
         Signal (any unit).
-    snr_db : float
+    snr_db : float, optional
         Signal-to-noise ratio [dB].
+    rms : float, optional
+        Standard deviation of the noise [the unit of ``x``]: a background independent of the
+        signal (a healthy machine's own vibration does not shrink with the fault's).
     rng : numpy.random.Generator, int or None
         Random generator or seed.
 
@@ -168,7 +185,55 @@ def add_noise(
     >>> round(float(10 * np.log10(np.var(x) / np.var(y - x))), 1)
     20.0
     """
-    snr = check_range("noise_snr_db", snr_db, -60.0, 200.0)
+    if (snr_db is None) == (rms is None):
+        raise ParameterError("add_noise takes one of snr_db and rms")
     gen = np.random.default_rng(rng)
-    sigma = np.sqrt(np.var(x) / 10.0 ** (snr / 10.0))
+    if rms is not None:
+        sigma = check_range("noise rms", rms, 0.0, math.inf)
+    else:
+        snr = check_range("noise_snr_db", snr_db, -60.0, 200.0)
+        sigma = np.sqrt(np.var(x) / 10.0 ** (snr / 10.0))
     return x + sigma * gen.standard_normal(np.shape(x))
+
+
+def difference(x: np.ndarray, fs: float, order: int) -> np.ndarray:
+    """``x`` (order 0), its central first difference (1) or its second difference (2) [per s^k].
+
+    What :func:`decimate` takes with ``derivative=order`` (it divides out the difference's
+    response in the pass band): velocity and acceleration channels from a displacement.
+
+    The end samples repeat their neighbours; they lie in the decimator's margin.
+    """
+    if order == 0:
+        return x
+    out = np.empty_like(x)
+    mid = out[1:-1]
+    if order == 1:
+        np.subtract(x[2:], x[:-2], out=mid)
+        mid *= 0.5 * fs
+    else:  # in place: no temporaries on the ~200k internal samples of a record
+        np.add(x[2:], x[:-2], out=mid)
+        mid -= x[1:-1]
+        mid -= x[1:-1]
+        mid *= fs * fs
+    out[0], out[-1] = out[1], out[-2]
+    return out
+
+
+def add_sensor_outputs(
+    channels: dict[str, np.ndarray],
+    primary: str,
+    sensor: Any,
+    turns: Callable[[np.ndarray], np.ndarray],
+) -> None:
+    """What the ``[sensor]`` adds to the decimated channels, in place: the noise on ``primary``
+    (``noise_snr_db`` or ``noise_rms_si``, seeded by ``seed``) and, with ``tachometer``, a
+    once-per-revolution channel (5 V for the first 10 % of each turn of ``turns(t)``, the input
+    shaft's revolutions at the sample times ``t`` [s])."""
+    if sensor.noise_snr_db is not None or sensor.noise_rms_si is not None:
+        channels[primary] = add_noise(
+            channels[primary], sensor.noise_snr_db, rms=sensor.noise_rms_si, rng=int(sensor.seed)
+        )
+    if sensor.tachometer:
+        rev = turns(np.arange(channels[primary].size) / float(sensor.sample_rate_hz))
+        channels[TACHOMETER_CHANNEL] = np.where(rev - np.floor(rev) < 0.1, 5.0, 0.0)

@@ -22,6 +22,7 @@ from typing import TYPE_CHECKING, Any
 
 from gearmon import __version__
 from gearmon.simulator.cracks.tooth import resolve_crack
+from gearmon.simulator.dynamics.supports import JITTER_STREAM
 from gearmon.simulator.scenario import Scenario
 from gearmon.simulator.simulation import acquisition
 
@@ -37,6 +38,7 @@ __all__ = [
     "crack_severity",
     "faults",
     "metadata",
+    "rig_metadata",
 ]
 
 #: crack-severity classes, in order of depth
@@ -174,23 +176,73 @@ def metadata(scenario: Scenario, plan: Plan) -> dict[str, Any]:
         "support_damping_ns_m": list(m.support_damping),
         "input_shaft_stiffness_nm_rad": m.shaft_stiffness,
         "input_shaft_damping_nms_rad": m.shaft_damping,
-        "decimation": {
-            "factor": plan.factor,
-            "passband_hz": acquisition.PASSBAND * sensor.sample_rate_hz,
-            "stopband_hz": acquisition.STOPBAND * sensor.sample_rate_hz,
-            "attenuation_db": acquisition.ATTENUATION_DB,
-        },
+        "decimation": _decimation(sensor, plan.factor),
         "parameters": scenario.to_dict(),
         "bearing": meta_bearing,
         "bearings": listed,
     }
 
 
+def rig_metadata(
+    scenario: Scenario,
+    *,
+    signal_name: str,
+    internal_rate_hz: float,
+    factor: int,
+    radial_stiffness: float,
+    damping: float,
+    newton_iterations: tuple[float, int],
+) -> dict[str, Any]:
+    """The metadata of a ``[bearing_rig]`` record: the keys of :func:`metadata` that a rig has
+    (no crack, no gear, a constant load: ``crack_severity`` is ``none``, ``load_torque_nm`` 0),
+    the bearing entry, and the rig's own values under ``rig``."""
+    rig = scenario.section("bearing_rig")
+    sensor = scenario.section("sensor")
+    brg = scenario.bearings[0]
+    entry = _bearing_dict(
+        brg, sensor, radial_load=float(rig.radial_load_n), load_angle_deg=270.0,  # along -y
+        radial_stiffness=float(radial_stiffness), damping=float(damping),
+        shaft_hz=rig.shaft_speed_rpm / 60.0, journal=None, stream=JITTER_STREAM,
+    )  # fmt: skip
+    return {
+        "scenario": scenario.name,
+        "condition": condition(scenario),
+        "faults": faults(scenario),
+        "load_kind": "constant",
+        "crack_severity": SEVERITY_CLASSES[0],
+        "bearing_defect": bearing_defect(scenario),
+        **crack_labels(None, ()),
+        "shaft_crack_depth_ratio": None,
+        "fluctuation_amplitude_nm": 0.0,
+        "fluctuation_frequency_hz": 0.0,
+        "input_speed_rpm": [rig.shaft_speed_rpm, rig.shaft_speed_rpm],
+        "load_torque_nm": 0.0,
+        "seed": int(sensor.seed),
+        "gearmon_version": __version__,
+        "signal_name": signal_name,
+        "sample_rate_hz": float(sensor.sample_rate_hz),
+        "internal_rate_hz": float(internal_rate_hz),
+        "settling_time_s": float(rig.settling_time_s),
+        "natural_frequencies_hz": [float(brg.housing_frequency_hz)],
+        "rig": {
+            "journal_mass_kg": float(rig.journal_mass_kg),
+            "radial_load_n": float(rig.radial_load_n),
+            "housing_frequency_hz": float(brg.housing_frequency_hz),
+        },
+        "decimation": _decimation(sensor, factor),
+        "parameters": scenario.to_dict(),
+        "bearing": {
+            **entry,
+            "newton_iterations_mean": newton_iterations[0],
+            "newton_iterations_max": newton_iterations[1],
+        },
+        "bearings": [entry],
+    }
+
+
 def _bearing_entry(m: Any, plan: Plan, sensor: Any, brg: Any, bm: Any) -> dict:
     """The metadata of one bearing (``bm`` its BearingModel, with the jitter stream it drew)."""
-    stream = bm.jitter_stream
     fr = plan.speed.omega0 / (2 * math.pi) * (1.0 if bm.gear == 0 else m.ratio)
-    fq = brg.frequencies()
     journal = None  # the flexible pinion shaft of a [shaft_crack] between pinion and bearing
     if "pinion_journal_x" in m.dof:
         jx = m.index("pinion_journal_x")
@@ -198,13 +250,35 @@ def _bearing_entry(m: Any, plan: Plan, sensor: Any, brg: Any, bm: Any) -> dict:
             "mass_kg": float(m.mass[jx]),
             "shaft_stiffness_n_m": float(-m.k0[m.index("pinion_x"), jx]),
         }
+    return _bearing_dict(
+        brg, sensor, radial_load=bm.radial_load, load_angle_deg=bm.load_angle_deg,
+        radial_stiffness=bm.arrays.radial_stiffness, damping=bm.arrays.damping, shaft_hz=fr,
+        journal=journal, stream=bm.jitter_stream,
+    )  # fmt: skip
+
+
+def _bearing_dict(
+    brg: Any,
+    sensor: Any,
+    *,
+    radial_load: float,
+    load_angle_deg: float,
+    radial_stiffness: float,
+    damping: float,
+    shaft_hz: float,
+    journal: dict | None,
+    stream: int,
+) -> dict:
+    """One bearing's metadata entry (gear records and rig records alike)."""
+    fq = brg.frequencies()
+    fr = shaft_hz
     return {
         "gear": brg.gear,
         "defect_location": None if brg.defect is None else brg.defect.location,
-        "radial_load_n": bm.radial_load,
-        "load_angle_deg": bm.load_angle_deg,
-        "radial_stiffness_n_m": bm.arrays.radial_stiffness,
-        "damping_ns_m": bm.arrays.damping,
+        "radial_load_n": radial_load,
+        "load_angle_deg": load_angle_deg,
+        "radial_stiffness_n_m": radial_stiffness,
+        "damping_ns_m": damping,
         "housing_stiffness_n_m": brg.housing_stiffness,
         "housing_damping_ns_m": brg.housing_damping,
         "shaft_frequency_hz": fr,
@@ -217,4 +291,14 @@ def _bearing_entry(m: Any, plan: Plan, sensor: Any, brg: Any, bm: Any) -> dict:
             f"numpy SeedSequence({int(sensor.seed)}).spawn({stream + 1})[{stream}] "
             f"([sensor] seed, child {stream})"
         ),
+    }
+
+
+def _decimation(sensor: Any, factor: int) -> dict:
+    """The anti-alias filter and decimation of a record."""
+    return {
+        "factor": int(factor),
+        "passband_hz": acquisition.PASSBAND * sensor.sample_rate_hz,
+        "stopband_hz": acquisition.STOPBAND * sensor.sample_rate_hz,
+        "attenuation_db": acquisition.ATTENUATION_DB,
     }

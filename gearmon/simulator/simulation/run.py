@@ -5,7 +5,8 @@ kernel its supports call for (:mod:`gearmon.simulator.dynamics.newmark.solver`),
 :func:`simulate` turns the internal-rate result into the record: velocity and acceleration
 channels as finite differences of the displacement, low-pass filtering and decimation to ``fs``
 (:mod:`gearmon.simulator.simulation.acquisition`), noise, tachometer, and the metadata and
-labels (:mod:`gearmon.simulator.simulation.labels`).
+labels (:mod:`gearmon.simulator.simulation.labels`). A ``[bearing_rig]`` scenario goes to
+:func:`gearmon.simulator.simulation.rig.simulate_rig` instead.
 
 A run whose state becomes non-finite or grows beyond 1000 times the static deflection raises
 :class:`gearmon.errors.SimulationError` naming the scenario; nothing is returned or written.
@@ -28,6 +29,7 @@ from gearmon.simulator.simulation import acquisition
 from gearmon.simulator.simulation.labels import metadata
 from gearmon.simulator.simulation.plan import MAX_STEPS, WORKSPACE, Plan, plan_run
 from gearmon.simulator.simulation.record import CHANNEL_UNITS, Record
+from gearmon.simulator.simulation.rig import simulate_rig
 from gearmon.simulator.stiffness.table import PiecewiseTVMS
 
 _LOG = logging.getLogger(__name__)
@@ -74,27 +76,6 @@ def run_plan(
     return res
 
 
-def _difference(x: np.ndarray, fs: float, order: int) -> np.ndarray:
-    """``x`` (order 0), its central first difference (1) or its second difference (2) [per s^k].
-
-    The end samples repeat their neighbours; they lie in the decimator's margin.
-    """
-    if order == 0:
-        return x
-    out = np.empty_like(x)
-    mid = out[1:-1]
-    if order == 1:
-        np.subtract(x[2:], x[:-2], out=mid)
-        mid *= 0.5 * fs
-    else:  # in place: no temporaries on the ~200k internal samples of a record
-        np.add(x[2:], x[:-2], out=mid)
-        mid -= x[1:-1]
-        mid -= x[1:-1]
-        mid *= fs * fs
-    out[0], out[-1] = out[1], out[-2]
-    return out
-
-
 def simulate(
     scenario: Scenario,
     *,
@@ -135,6 +116,9 @@ def simulate(
         raise TypeError(
             f"simulate takes a Scenario (load_scenario, scenario_from_dict), got {type(scenario).__name__}"
         )
+    if scenario.kind == "bearing_rig":  # the one place that chooses the model of a scenario
+        with jit_cache.compile_notice(_LOG.info):
+            return simulate_rig(scenario)
     with jit_cache.compile_notice(_LOG.info):
         plan = plan_run(
             scenario, tvms=tvms, reuse_buffers=True, max_steps=max_steps, max_memory=max_memory
@@ -150,7 +134,8 @@ def simulate(
     sensor = scenario.section("sensor")
     fs_int = plan.fs_internal
     cols = [
-        _difference(res.values[:, i], fs_int, order) for i, order in enumerate(plan.differentiate)
+        acquisition.difference(res.values[:, i], fs_int, order)
+        for i, order in enumerate(plan.differentiate)
     ]
     box = list(plan.differentiate)
     names = list(plan.channel_names)
@@ -162,16 +147,9 @@ def simulate(
     data = acquisition.decimate(np.stack(cols), plan.factor, plan.n_out, derivative=box)
     channels = {nm: data[i] for i, nm in enumerate(names)}
     primary = names[0]
-    if sensor.noise_snr_db is not None:
-        channels[primary] = acquisition.add_noise(
-            channels[primary], sensor.noise_snr_db, rng=int(sensor.seed)
-        )
-    if sensor.tachometer:
-        t_out = np.arange(plan.n_out) / sensor.sample_rate_hz
-        turns = plan.speed.angle(t_out) / (2 * math.pi)
-        channels[f"tachometer_{CHANNEL_UNITS['tachometer']}"] = np.where(
-            turns - np.floor(turns) < 0.1, 5.0, 0.0
-        )
+    acquisition.add_sensor_outputs(
+        channels, primary, sensor, lambda t: plan.speed.angle(t) / (2 * math.pi)
+    )
     meta = metadata(scenario, plan)
     if res.newton_iterations is not None:
         it = res.newton_iterations[plan.first_row :]
