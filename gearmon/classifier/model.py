@@ -12,6 +12,11 @@ The model is a scikit-learn :class:`~sklearn.pipeline.Pipeline`:
    ``crack_depth_percent``): trees need no scaling, take NaN features (a harmonic above
    Nyquist) natively, and fit the interactions of speed and load with the features.
 
+A ``bearing_defect`` model (:data:`FEATURE_SETS`) reads instead
+:class:`gearmon.diagnostics.features.BearingFeatures`, the envelope evidence of each fault
+family per strategy (level-free ratios and counts, so a model trained on simulated records
+applies to measured ones), straight into the same trees.
+
 Cross-validation is grouped (:class:`~sklearn.model_selection.StratifiedGroupKFold`, or
 :class:`~sklearn.model_selection.GroupKFold` for a regression), each group one bin of the
 recipe's ``group_by`` over the drawn operating values, so no test condition is seen in
@@ -68,7 +73,8 @@ from gearmon import __version__
 from gearmon.core.files import atomic_path, check_output
 from gearmon.core.units import STANDARD_GRAVITY, quantity_of
 from gearmon.datasets.store import Dataset
-from gearmon.diagnostics.features import CrackFeatures, TemplateMatch, with_speed
+from gearmon.diagnostics.bearing_features import BEARING_FEATURE_NAMES
+from gearmon.diagnostics.features import BearingFeatures, CrackFeatures, TemplateMatch, with_speed
 from gearmon.diagnostics.synchronous_features import (
     CRACK_FEATURE_NAMES,
     TEMPLATE_FEATURE_NAMES,
@@ -77,6 +83,8 @@ from gearmon.diagnostics.synchronous_features import (
 from gearmon.errors import GearmonError
 
 __all__ = [
+    "BEARING_GEOMETRY",
+    "FEATURE_SETS",
     "TARGETS",
     "TRUSTED",
     "G",
@@ -85,6 +93,7 @@ __all__ = [
     "TrainedModel",
     "TrainingReport",
     "build_pipeline",
+    "dataset_bearing_features",
     "dataset_features",
     "load_model",
     "predict_windows",
@@ -99,6 +108,16 @@ TARGETS = {
     "condition": "classification",
     "crack_depth_percent": "regression",
 }
+#: the features each target's model reads: the crack's (synchronous features and template) or
+#: the bearing's (envelope evidence)
+FEATURE_SETS = {
+    "crack_severity": "crack",
+    "bearing_defect": "bearing",
+    "condition": "crack",
+    "crack_depth_percent": "crack",
+}
+#: the bearing geometry a bearing-defect model keeps
+BEARING_GEOMETRY = ("elements", "element_diameter_mm", "pitch_diameter_mm", "contact_angle_deg")
 #: standard gravity [m/s^2] (a signal in g is converted)
 G = STANDARD_GRAVITY
 #: the only types a model file may hold: :func:`load_model` reads the file's skops schema and
@@ -106,6 +125,7 @@ G = STANDARD_GRAVITY
 #: estimator by default; a gearmon model never holds another)
 TRUSTED = frozenset(
     {
+        "gearmon.diagnostics.features.BearingFeatures",
         "gearmon.diagnostics.features.CrackFeatures",
         "gearmon.diagnostics.features.TemplateMatch",
         "sklearn.pipeline.Pipeline",
@@ -182,7 +202,7 @@ class ModelInfo:
     signal_name: str
     quantity: str
     unit: str
-    teeth: tuple[int, int]
+    teeth: tuple[int, ...]
     bearings: tuple[dict, ...]
     sample_rate_hz: tuple[float, float]
     window_s: tuple[float, float]
@@ -227,27 +247,84 @@ class TrainedModel:
 
 
 def build_pipeline(
-    fs: float, teeth: int, kind: str = "classification", seed: int = 0, n_records: int = 10_000
+    fs: float,
+    teeth: int | None = None,
+    kind: str = "classification",
+    seed: int = 0,
+    n_records: int = 10_000,
+    *,
+    bearing: Mapping[str, Any] | None = None,
 ) -> Pipeline:
-    """The model: crack features, then gradient-boosted trees (module docstring).
+    """The model: crack features and the crack template (or, given ``bearing``, the bearing
+    features), then gradient-boosted trees (module docstring).
 
-    The trees' ``min_samples_leaf`` is scikit-learn's 20 from 400 training records up and
-    n / 20 (at least 2) below, so that a small dataset (the demo's 160) still splits.
+    Parameters
+    ----------
+    fs : float
+        Sample rate [Hz].
+    teeth : int, optional
+        Pinion teeth z1 (the crack features).
+    kind : {"classification", "regression"}
+    seed : int
+        The trees' random state.
+    n_records : int
+        Training records: the trees' ``min_samples_leaf`` is scikit-learn's 20 from 400
+        records up and n / 20 (at least 2) below, so that a small dataset (the demo's 160) still
+        splits.
+    bearing : mapping, optional
+        The bearing's ``elements``, ``element_diameter_mm``, ``pitch_diameter_mm`` and
+        ``contact_angle_deg``: a bearing-defect model
+        (:class:`~gearmon.diagnostics.features.BearingFeatures`, no template).
     """
     leaf = int(max(2, min(20, n_records // 20)))
-    template = TemplateMatch() if kind == "classification" else TemplateMatch(strong=())
     if kind == "classification":
         model = HistGradientBoostingClassifier(
             random_state=seed, class_weight="balanced", min_samples_leaf=leaf
         )
     else:
         model = HistGradientBoostingRegressor(random_state=seed, min_samples_leaf=leaf)
+    if bearing is not None:
+        geometry = {k: bearing[k] for k in BEARING_GEOMETRY}
+        return Pipeline([("features", BearingFeatures(fs=fs, **geometry)), ("model", model)])
+    if teeth is None:
+        raise ModelError("a crack model needs the pinion's teeth")
+    template = TemplateMatch() if kind == "classification" else TemplateMatch(strong=())
     return Pipeline(
         [
             ("features", CrackFeatures(fs=fs, teeth=teeth, difference=True)),
             ("template", template),
             ("model", model),
         ]
+    )
+
+
+def _bearing_block(signals: np.ndarray, shaft_hz: np.ndarray, stage: BearingFeatures) -> np.ndarray:
+    return stage.transform(with_speed(signals, shaft_hz))
+
+
+def dataset_bearing_features(
+    dataset: Dataset, bearing: Mapping[str, Any], *, jobs: int = 1, batch: int = 50
+) -> np.ndarray:
+    """The bearing features of every record of ``dataset`` (rows in index order; the speed of
+    the shaft carrying the bearing is the metadata's ``speed_rpm``)."""
+    hz = dataset.metadata["speed_rpm"].to_numpy(dtype=np.float64) / 60.0
+    stage = BearingFeatures(fs=dataset.fs, **{k: bearing[k] for k in BEARING_GEOMETRY})
+    stage.fit(with_speed(np.zeros((1, 2)), 1.0))
+    parts = Parallel(n_jobs=jobs)(
+        delayed(_bearing_block)(dataset.signals[s : s + batch], hz[s : s + batch], stage)
+        for s in range(0, len(dataset), batch)
+    )
+    return np.vstack(parts)
+
+
+def _pinion_bearing(machine: Mapping[str, Any], where: str) -> dict[str, Any]:
+    """The geometry of the bearing on the input shaft (the pinion's, or a rig's only one)."""
+    for b in machine.get("bearings", ()):
+        if b.get("gear", "pinion") == "pinion":
+            return dict(b)
+    raise ModelError(
+        f"dataset {where}: no rolling bearing on the input shaft (the manifest's machine "
+        "bearings): a bearing_defect model reads the input shaft's bearing"
     )
 
 
@@ -318,9 +395,16 @@ def _train(dataset, target, folds, jobs, seed, features):
     meta = dataset.metadata
     man = dataset.manifest
     machine = man.get("machine", {})
-    teeth = tuple(int(z) for z in machine.get("teeth", (0, 0)))
-    if teeth[0] < 1:
-        raise ModelError(f"dataset {dataset.directory}: the manifest names no gear teeth")
+    teeth = tuple(int(z) for z in machine.get("teeth", ()))
+    family = FEATURE_SETS[target]
+    bearing = None
+    if family == "bearing":
+        bearing = _pinion_bearing(machine, str(dataset.directory))
+    elif not teeth or teeth[0] < 1:
+        raise ModelError(
+            f"dataset {dataset.directory}: the manifest names no gear teeth (a {target} model "
+            "reads the gears)"
+        )
     quantity, unit = quantity_of(dataset.signal_name) or ("unknown", "")
     if quantity != "acceleration":
         raise ModelError(
@@ -337,16 +421,30 @@ def _train(dataset, target, folds, jobs, seed, features):
         classes = tuple(sorted(set(y)))
         if len(classes) < 2:
             raise ModelError(f"target {target!r} has one class only ({classes[0]!r})")
-    X = (
-        dataset_features(dataset, teeth[0], jobs=jobs, difference=True)
-        if features is None
-        else features
-    )
-    if X.shape[1] <= len(CRACK_FEATURE_NAMES):
-        raise ModelError("precomputed features must carry the difference signals (difference=True)")
+    if family == "bearing":
+        X = dataset_bearing_features(dataset, bearing, jobs=jobs) if features is None else features
+        if X.shape[1] != len(BEARING_FEATURE_NAMES):
+            raise ModelError(
+                f"precomputed bearing features must have {len(BEARING_FEATURE_NAMES)} columns"
+            )
+        names = BEARING_FEATURE_NAMES
+    else:
+        X = (
+            dataset_features(dataset, teeth[0], jobs=jobs, difference=True)
+            if features is None
+            else features
+        )
+        if X.shape[1] <= len(CRACK_FEATURE_NAMES):
+            raise ModelError(
+                "precomputed features must carry the difference signals (difference=True)"
+            )
+        names = (*CRACK_FEATURE_NAMES, *TEMPLATE_FEATURE_NAMES)
     fs = dataset.fs
-    pipe = build_pipeline(fs, teeth[0], kind, seed, n_records=int(len(y) * (folds - 1) / folds))
-    template, model = pipe.named_steps["template"], pipe.named_steps["model"]
+    pipe = build_pipeline(
+        fs, teeth[0] if teeth else None, kind, seed,
+        n_records=int(len(y) * (folds - 1) / folds), bearing=bearing,
+    )  # fmt: skip
+    template, model = pipe.named_steps.get("template"), pipe.named_steps["model"]
     if kind == "classification":
         splitter = StratifiedGroupKFold(n_splits=folds, shuffle=True, random_state=seed)
         split = splitter.split(X, y, groups)
@@ -357,8 +455,11 @@ def _train(dataset, target, folds, jobs, seed, features):
     importances = []
     for train_idx, test_idx in split:
         # the template and the trees of this fold learn from its training records only
-        t = clone(template).fit(X[train_idx], y[train_idx])
-        z_train, z_test = t.transform(X[train_idx]), t.transform(X[test_idx])
+        if template is None:
+            z_train, z_test = X[train_idx], X[test_idx]
+        else:
+            t = clone(template).fit(X[train_idx], y[train_idx])
+            z_train, z_test = t.transform(X[train_idx]), t.transform(X[test_idx])
         m = clone(model).fit(z_train, y[train_idx])
         oof[test_idx] = m.predict(z_test)
         if proba is not None:  # columns in the order of ``classes``, whichever the fold saw
@@ -368,7 +469,6 @@ def _train(dataset, target, folds, jobs, seed, features):
             m, z_test, y[test_idx], n_repeats=3, random_state=seed, n_jobs=1
         )
         importances.append(imp.importances_mean)
-    names = (*CRACK_FEATURE_NAMES, *TEMPLATE_FEATURE_NAMES)
     imp = dict(zip(names, np.mean(importances, axis=0).tolist(), strict=True))
     imp = dict(sorted(imp.items(), key=lambda kv: -kv[1]))
     common = {
@@ -407,15 +507,18 @@ def _train(dataset, target, folds, jobs, seed, features):
     # dataset's, from its slowest record, as in dataset_features)
     hz = meta["speed_rpm"].to_numpy(dtype=np.float64) / 60.0
     pipe.named_steps["features"].fit(with_speed(dataset.signals[:1], float(hz.min())))
-    template.fit(X, y)
-    model.fit(template.transform(X), y)
+    if template is None:
+        model.fit(X, y)
+    else:
+        template.fit(X, y)
+        model.fit(template.transform(X), y)
     speeds = meta["speed_rpm"].to_numpy(dtype=np.float64)
     window = man["signal"]["samples"] / fs
     info = ModelInfo(
         target=target,
         kind=kind,
         classes=classes,
-        features=(*CRACK_FEATURE_NAMES, *TEMPLATE_FEATURE_NAMES),
+        features=tuple(names),
         gearmon_version=__version__,
         recipe=str(man.get("recipe", "")),
         recipe_sha256=str(man["identity"]["recipe_sha256"]),
@@ -504,7 +607,7 @@ def predict_windows(
     fs : float
         Sample rate [Hz].
     rpm : float
-        Pinion speed [rev/min].
+        Speed of the input shaft [rev/min] (the pinion's; a bearing rig's shaft).
     unit : {"m/s2", "g"}
     window_s : float, optional
         Window length [s]; default the trained window.
@@ -523,6 +626,8 @@ def predict_windows(
     info = model.info
     if unit not in ("m/s2", "g"):
         raise ModelError(f"unit must be m/s2 or g, got {unit!r}")
+    if teeth is not None and not info.teeth:
+        raise ModelError("teeth given, but the model was trained on a machine without gears")
     if teeth is not None and tuple(int(t) for t in teeth) != tuple(info.teeth):
         raise ModelError(
             f"teeth {tuple(teeth)} differ from the trained machine's {tuple(info.teeth)}"
@@ -548,7 +653,11 @@ def predict_windows(
     rows = x[: k * n].reshape(k, n)
     feats = model.pipeline.named_steps["features"]
     pipe = model.pipeline
-    if n != feats.n_features_in_ - 1 or float(fs) != float(feats.fs):
+    if isinstance(feats, BearingFeatures):
+        if float(fs) != float(feats.fs):  # nothing learnt: the same stage at the signal's rate
+            fresh = clone(feats).set_params(fs=float(fs)).fit(with_speed(rows[:1], rpm / 60.0))
+            pipe = Pipeline([("features", fresh), *list(model.pipeline.steps)[1:]])
+    elif n != feats.n_features_in_ - 1 or float(fs) != float(feats.fs):
         # another window length or rate than trained: a first stage of that input, with the
         # trained TSA length (the template is defined on it)
         fresh = clone(feats).set_params(fs=float(fs), samples_per_rev=feats.samples_per_rev_)

@@ -107,7 +107,9 @@ count = number(1, 100_000, integer=True)
 
 def add_signal_arguments(p: argparse.ArgumentParser, *, fs_help: str | None = None) -> None:
     """The signal file and how to read it: ``SIGNAL``, ``--fs``, ``--column``, ``--time-column``."""
-    p.add_argument("signal", metavar="SIGNAL", help="signal file: CSV, .npy or .parquet")
+    p.add_argument(
+        "signal", metavar="SIGNAL", help="signal file: CSV, .npy, .parquet or MATLAB .mat"
+    )
     p.add_argument(
         "--fs",
         type=sample_rate,

@@ -1,8 +1,8 @@
 """Apply a trained model to a signal file: a label and class probabilities per window.
 
-The signal is read like every gearmon signal (CSV, NPY, Parquet, a record with its sidecar);
-it must be an acceleration (the column's unit suffix, the sidecar, or --unit). Input outside
-what the model was trained on (speed, sample rate, window length, gear teeth) is refused,
+The signal is read like every gearmon signal (CSV, NPY, Parquet, MATLAB .mat, a record with its
+sidecar); it must be an acceleration (the column's unit suffix, the sidecar, or --unit). Input
+outside what the model was trained on (speed, sample rate, window length, gear teeth) is refused,
 naming the quantity, its value and the trained range, unless --allow-out-of-range.
 """
 
@@ -18,7 +18,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     add_signal_arguments(p)
     p.add_argument(
         "--rpm", type=rpm, required=True,
-        help="pinion (input shaft) speed [rev/min]",
+        help="input shaft speed [rev/min] (the pinion's; a bearing model: the shaft of the bearing)",
     )  # fmt: skip
     p.add_argument(
         "--unit", choices=("g", "m/s2"),

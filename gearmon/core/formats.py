@@ -1,14 +1,19 @@
-"""Numeric table files, CSV, NumPy ``.npy`` and Parquet: their layout and their columns in blocks.
+"""Numeric table files, CSV, NumPy ``.npy``, Parquet and MATLAB ``.mat``: their layout and their
+columns in blocks.
 
 The one reader of these formats: :mod:`gearmon.diagnostics.io` builds signals (whole or
 streamed) on :func:`read_blocks`, and :meth:`gearmon.simulator.simulation.record.Record.load` reads a
 record's channels with :func:`read_columns`.
 
 Layout (:class:`Layout`): the format comes from the suffix (``.npy``; ``.parquet`` or ``.pq``;
-anything else is CSV). A CSV may have a header row or not (a first row that is not all numbers
+``.mat``; anything else is CSV). A CSV may have a header row or not (a first row that is not all numbers
 is the header; without one the columns are named ``"0"``, ``"1"``, ...), and use ``,``, ``;`` or
 a tab as the separator; with ``;`` a decimal comma (``0,25``) is recognised. A ``.npy`` file holds
-a 1-D or 2-D numeric array (columns ``"0"``, ``"1"``, ...); a Parquet file names its columns.
+a 1-D or 2-D numeric array (columns ``"0"``, ``"1"``, ...); a Parquet file names its columns. A
+MATLAB v4-v7 ``.mat`` file (read with :func:`scipy.io.loadmat`; v7.3, which is HDF5, is refused
+with a message) has one column per numeric vector variable, named as the variable
+(``X097_DE_time``), and ``name[j]`` per column of a matrix; its 1 x 1 numeric variables
+(``X097RPM``) are in ``Layout.scalars``; text, cells and structs are ignored.
 
 Blocks: :func:`read_blocks` yields the requested columns as float64 arrays in blocks of about
 :data:`BLOCK_BYTES` of CSV text or :data:`BLOCK_ROWS` rows, so memory stays bounded whatever the
@@ -36,17 +41,25 @@ from gearmon.errors import SignalError
 __all__ = [
     "BLOCK_BYTES",
     "BLOCK_ROWS",
+    "SUFFIX_KINDS",
+    "TEXT_TABLE_BYTES",
     "Layout",
     "check_values",
     "is_number",
     "read_blocks",
     "read_columns",
+    "read_text_table",
 ]
 
 #: bytes of CSV text (about) per parsed block
 BLOCK_BYTES = 8 << 20
 #: rows per block for .npy and Parquet
 BLOCK_ROWS = 1 << 20
+
+#: file suffix -> format (any other suffix is CSV)
+SUFFIX_KINDS = {".npy": "npy", ".parquet": "parquet", ".pq": "parquet", ".mat": "mat"}
+#: the first bytes of a MATLAB v7.3 file's HDF5 superblock (after its 512-byte user block)
+_HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
 
 #: one column of a block: float64 values and the mask of missing values (None when none is)
 Column = tuple[np.ndarray, np.ndarray | None]
@@ -101,7 +114,7 @@ class Layout:
     Attributes
     ----------
     path : pathlib.Path
-    kind : {"csv", "npy", "parquet"}
+    kind : {"csv", "npy", "parquet", "mat"}
     columns : tuple of str
         Column names in file order.
     header : bool
@@ -122,7 +135,7 @@ class Layout:
         if not os.access(self.path, os.R_OK):
             raise SignalError(f"{self.path}: cannot read: permission denied")
         suffix = self.path.suffix.lower()
-        self.kind = {".npy": "npy", ".parquet": "parquet", ".pq": "parquet"}.get(suffix, "csv")
+        self.kind = SUFFIX_KINDS.get(suffix, "csv")
         self.header = False
         self.delimiter = ","
         self.decimal = "."
@@ -194,6 +207,41 @@ class Layout:
         self.array = arr
         self.columns = tuple(str(i) for i in range(1 if arr.ndim == 1 else arr.shape[1]))
 
+    def _inspect_mat(self) -> None:
+        import scipy.io
+
+        with open(self.path, "rb") as fh:
+            head = fh.read(520)
+        if head[512:520] == _HDF5_SIGNATURE or head[:8] == _HDF5_SIGNATURE:
+            raise SignalError(
+                f"{self.path}: a MATLAB v7.3 (HDF5) file; gearmon reads MATLAB v4-v7 .mat files "
+                "(save it with -v7)"
+            )
+        try:
+            data = scipy.io.loadmat(self.path, squeeze_me=False, mat_dtype=False)
+        except Exception as exc:  # a corrupted file fails however scipy's parser fails
+            raise SignalError(f"{self.path}: cannot read as a MATLAB .mat file: {exc}") from None
+        arrays: dict[str, np.ndarray] = {}
+        self.scalars: dict[str, float] = {}
+        for name, value in data.items():
+            if name.startswith("__") or not isinstance(value, np.ndarray):
+                continue
+            if value.dtype.kind not in "iuf" or value.ndim != 2 or value.size == 0:
+                continue  # text, cells, structs, N-D arrays: not signals
+            if value.size == 1:
+                self.scalars[name] = float(value.ravel()[0])
+            elif 1 in value.shape:
+                arrays[name] = value.ravel()
+            else:  # a matrix: one column per channel (the longer side is time)
+                m = value if value.shape[0] >= value.shape[1] else value.T
+                for j in range(m.shape[1]):
+                    arrays[f"{name}[{j}]"] = m[:, j]
+        if not arrays:
+            found = ", ".join(sorted(self.scalars)) or "none"
+            raise SignalError(f"{self.path}: no numeric vector in the .mat file (scalars: {found})")
+        self.mat = arrays
+        self.columns = tuple(arrays)
+
     def _inspect_parquet(self) -> None:
         import pyarrow.parquet as pq
 
@@ -252,7 +300,7 @@ def read_blocks(
     """
     if lay.kind == "csv":
         return _csv_blocks(lay, list(columns), nan_text)
-    reader = {"npy": _npy_blocks, "parquet": _parquet_blocks}[lay.kind]
+    reader = {"npy": _npy_blocks, "parquet": _parquet_blocks, "mat": _mat_blocks}[lay.kind]
     return reader(lay, list(columns))
 
 
@@ -282,7 +330,7 @@ def read_columns(
     Parameters
     ----------
     path : str or path-like
-        CSV, ``.npy`` or Parquet file (layouts in the module docstring).
+        CSV, ``.npy``, Parquet or ``.mat`` file (layouts in the module docstring).
     allow_missing : bool
         Keep missing, NaN and inf values (missing ones as NaN) instead of refusing them: for
         tables of results whose undefined values are written as NaN (indicator tables).
@@ -452,6 +500,18 @@ def _npy_blocks(lay: Layout, cols: list[str]) -> Iterator[tuple[Column, ...]]:
         )
 
 
+def _mat_blocks(lay: Layout, cols: list[str]) -> Iterator[tuple[Column, ...]]:
+    sizes = {c: lay.mat[c].size for c in cols}
+    if len(set(sizes.values())) > 1:
+        shown = ", ".join(f"{c!r} ({n} values)" for c, n in sizes.items())
+        raise SignalError(f"{lay.path}: the variables {shown} differ in length; read one at a time")
+    n = next(iter(sizes.values()))
+    for start in range(0, n, BLOCK_ROWS):
+        yield tuple(
+            (np.array(lay.mat[c][start : start + BLOCK_ROWS], dtype=np.float64), None) for c in cols
+        )
+
+
 def _parquet_blocks(lay: Layout, cols: list[str]) -> Iterator[tuple[Column, ...]]:
     import pyarrow as pa
 
@@ -476,3 +536,62 @@ def _batch_column(batch, col: str) -> Column:
         a = a.fill_null(0)
     a = a.cast(pa.float64())
     return np.asarray(a.to_numpy(zero_copy_only=True), dtype=np.float64), nulls
+
+
+#: the largest text table :func:`read_text_table` reads [bytes]
+TEXT_TABLE_BYTES = 16 << 20
+
+
+def read_text_table(
+    path: str | os.PathLike[str], *, required: Sequence[str] = (), what: str = "table"
+) -> list[dict[str, str]]:
+    """The rows of a small CSV table of text (a labels table), each a dict of column -> text.
+
+    The layout is :class:`Layout`'s (separator, header; binary, UTF-16 and non-UTF-8 files
+    refused); the table must have a header naming every ``required`` column, at most
+    :data:`TEXT_TABLE_BYTES`, and every row as many fields as the header. Fields are stripped
+    of blanks and quotes; an empty row is skipped.
+
+    Raises
+    ------
+    SignalError
+        Naming the file, and the line of a bad row.
+    """
+    import csv
+
+    lay = Layout(path)
+    if lay.kind != "csv":
+        raise SignalError(f"{lay.path}: a {what} is a CSV text file, not {lay.kind}")
+    if not lay.header:
+        raise SignalError(f"{lay.path}: the {what} needs a header row naming its columns")
+    missing = [c for c in required if c not in lay.columns]
+    if missing:
+        raise SignalError(
+            f"{lay.path}: the {what} has no column {missing[0]!r}; its columns: "
+            + ", ".join(repr(c) for c in lay.columns)
+        )
+    if lay.path.stat().st_size > TEXT_TABLE_BYTES:
+        raise SignalError(f"{lay.path}: over {TEXT_TABLE_BYTES >> 20} MiB: not a {what}")
+    try:
+        text = lay.path.read_bytes().decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise SignalError(f"{lay.path}: not UTF-8 text (byte {exc.start})") from None
+    rows = []
+    reader = csv.reader(text.splitlines(), delimiter=lay.delimiter)
+    header_seen = False
+    for line, fields in enumerate(reader, start=1):
+        if not any(f.strip() for f in fields):
+            continue
+        fields = [f.strip().strip('"').strip("'") for f in fields]
+        if not header_seen:
+            header_seen = True
+            continue
+        if len(fields) != len(lay.columns):
+            raise SignalError(
+                f"{lay.path}: line {line} has {len(fields)} fields where the header has "
+                f"{len(lay.columns)} (separator {lay.delimiter!r})"
+            )
+        rows.append(dict(zip(lay.columns, fields, strict=True)))
+    if not rows:
+        raise SignalError(f"{lay.path}: the {what} has a header but no rows")
+    return rows

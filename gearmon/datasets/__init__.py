@@ -3,8 +3,10 @@
 Owns the recipe format (:mod:`~gearmon.datasets.recipe`), the generation of a recipe's records
 into shards, locally (joblib) or on a dask.distributed cluster
 (:mod:`~gearmon.datasets.generate`), and the dataset directory's format and reader
-(:mod:`~gearmon.datasets.store`). Imports ``core`` and ``simulator`` (never ``diagnostics``,
-never the CLI); the classifier builds on it.
+(:mod:`~gearmon.datasets.store`), and datasets of measured records (the user's files and a labels
+table, :mod:`~gearmon.datasets.measured`). Imports ``core``, ``simulator`` and the signal
+reader of ``diagnostics`` (:mod:`gearmon.diagnostics.io`, for measured files), never the CLI;
+the classifier builds on it.
 """
 
 from __future__ import annotations
@@ -21,5 +23,6 @@ __all__, __getattr__, __dir__ = lazy_exports(
         "Dataset": "store",
         "load": "store",
         "generate": "generate",
+        "import_records": "measured",
     },
 )

@@ -19,7 +19,8 @@ same, bit for bit, whatever the number or kind of workers.
 An interrupted run (killed, a worker lost) leaves whole shards only (each written under a
 temporary name and renamed); running the same command again keeps the finished shards (their
 sidecar names their checksum and the dataset's identity) and makes the rest. A different recipe
-into the same directory is refused unless ``overwrite``.
+into the same directory is refused unless ``overwrite``, which also makes the same dataset afresh
+(after a change of the simulator, say) instead of resuming it.
 
 Warnings that repeat per record (a detached tooth at 70 % depth) are counted per kind and
 reported once each at the end, with the count and one example.
@@ -32,7 +33,6 @@ import json
 import logging
 import os
 import re
-import shutil
 import sys
 import time
 import warnings
@@ -47,7 +47,7 @@ import pyarrow.parquet as pq
 from threadpoolctl import threadpool_limits
 
 from gearmon import __version__
-from gearmon.core.files import atomic_path, atomic_write, path_status
+from gearmon.core.files import atomic_path, atomic_write
 from gearmon.core.records import plain
 from gearmon.datasets import store
 from gearmon.datasets.recipe import Recipe
@@ -80,16 +80,14 @@ def _kind(message: str) -> str:
     return re.sub(r"-?\d+(\.\d+)?(e[-+]?\d+)?", "#", message)
 
 
-def record_row(
-    recipe: Recipe, index: int, scenario: Any, meta: Mapping[str, Any]
-) -> dict[str, Any]:
+def record_row(recipe: Recipe, index: int, meta: Mapping[str, Any]) -> dict[str, Any]:
     """One record's row of the metadata table: index, stratum, seed, group, every varied value
     (scalars; lists and tables as JSON text), labels, operating values."""
     values = recipe.values(index)
     depths = [d for d in meta["crack_depth_percent"] if d is not None]
     depth = max(depths, default=0.0)
-    op = scenario.section("operation")
-    load = scenario.section("load")
+    speed = float(np.mean(meta["input_speed_rpm"]))
+    torque = float(meta["load_torque_nm"])
     row: dict[str, Any] = {
         "index": int(index),
         "stratum": recipe.stratum_of(index).name,
@@ -101,12 +99,10 @@ def record_row(
         "crack_severity": crack_severity(depth),
         "crack_depth_percent": float(depth),
         "bearing_defect": meta["bearing_defect"],
-        "speed_rpm": float(np.mean(op.speed_range_rpm)),
-        "load_torque_nm": float(op.load_torque_nm),
+        "speed_rpm": speed,
+        "load_torque_nm": torque,
         "fluctuation_fraction": (
-            float(load.amplitude_nm / op.load_torque_nm)
-            if load.kind == "cosine" and op.load_torque_nm > 0
-            else 0.0
+            float(meta["fluctuation_amplitude_nm"]) / torque if torque > 0 else 0.0
         ),
         "sample_rate_hz": float(meta["sample_rate_hz"]),
     }
@@ -160,7 +156,7 @@ def make_shard(
                     "duration or the sample rate"
                 )
             signals[k] = rec.signal
-            rows.append(record_row(recipe, int(index), scenario, rec.metadata))
+            rows.append(record_row(recipe, int(index), rec.metadata))
     assert signals is not None
     path = d / store.SHARDS / store.shard_name(shard, recipe.format)
     sha = store.write_signals(path, signals, recipe.format)
@@ -193,33 +189,13 @@ def _identity(recipe: Recipe, limit: int | None) -> dict[str, Any]:
 
 def _prepare(d: Path, recipe: Recipe, identity: dict[str, Any], overwrite: bool) -> bool:
     """Check the directory; return whether it holds a run of this dataset to resume."""
-    st = path_status(d, error=DatasetError, what="dataset directory")
-    if st is not None and not d.is_dir():
-        raise DatasetError(f"dataset directory {str(d)!r} exists and is not a directory")
-    if st is None:
-        parent = d.parent
-        if not parent.is_dir():
-            raise DatasetError(f"dataset directory {str(d)!r}: its parent does not exist")
-        if not os.access(parent, os.W_OK):
-            raise DatasetError(f"dataset directory {str(d)!r}: cannot create it (no write access)")
-        d.mkdir()
-        return False
-    if not os.access(d, os.W_OK):
-        raise DatasetError(f"dataset directory {str(d)!r}: no write access")
-    entries = [p.name for p in d.iterdir()]
-    foreign = [e for e in entries if e not in store.OWN_FILES and not e.startswith(".")]
-    if foreign:
-        raise DatasetError(
-            f"dataset directory {str(d)!r} holds other files ({', '.join(sorted(foreign)[:3])}"
-            f"{', ...' if len(foreign) > 3 else ''}): not a gearmon dataset; choose a new or "
-            "empty directory"
-        )
+    entries = store.open_directory(d)
     if not entries:
         return False
     if (d / store.DATASET_FILE).is_file():
         old = store.read_json(d / store.DATASET_FILE, "dataset description").get("identity")
-        if old == identity:
-            return True
+        if old == identity and not overwrite:
+            return True  # the same dataset: resume it (with overwrite: generate it afresh)
         if not overwrite:
             what = (
                 "another recipe"
@@ -232,13 +208,7 @@ def _prepare(d: Path, recipe: Recipe, identity: dict[str, Any], overwrite: bool)
             )
     elif not overwrite and any(e in store.OWN_FILES for e in entries):
         raise DatasetError(f"dataset directory {str(d)!r} holds a damaged dataset; use --overwrite")
-    # overwrite: remove this directory's own dataset files only
-    for e in store.OWN_FILES:
-        p = d / e
-        if p.is_dir() and not p.is_symlink():
-            shutil.rmtree(p)
-        elif p.exists() or p.is_symlink():
-            p.unlink()
+    store.clear_directory(d)  # overwrite: this directory's own dataset files only
     return False
 
 
@@ -322,7 +292,8 @@ def generate(
         Only this many records, taken from every stratum in proportion
         (:meth:`~gearmon.datasets.recipe.Recipe.select`).
     overwrite : bool
-        Replace a dataset of another recipe or other settings in ``directory``.
+        Replace the dataset in ``directory``: one of another recipe or other settings, or this
+        one's, generated afresh instead of resumed.
     progress : bool, optional
         A tqdm bar on stderr; default: when stderr is a terminal.
     on_shard : callable, optional
@@ -413,7 +384,8 @@ def _finish(d: Path, recipe: Recipe, identity: dict, shards: list[dict]) -> dict
     }
     first = recipe.scenario(int(shards[0]["indices"][0]))
     machine = {
-        "teeth": list(first.gear_pair.teeth),
+        "teeth": [] if first.gear_pair is None else list(first.gear_pair.teeth),
+        "kind": first.kind,
         "bearings": [
             {
                 "gear": b.gear,

@@ -106,10 +106,12 @@ DRAW_KINDS = ("uniform", "loguniform", "integers", "choice", "grid", "present")
 #: signal shard formats
 FORMATS = ("npy", "parquet")
 DTYPES = ("float32", "float64")
-#: cross-validation bins when a recipe gives no ``[group_by]``: 100 rpm x 50 N m x 5 %
+#: cross-validation bins when a recipe gives no ``[group_by]``: 100 rpm (a gear pair's or a
+#: bearing rig's shaft) x 50 N m x 5 %
 #: fluctuation (the datasets issue); bins over paths the recipe does not vary are left out
 DEFAULT_GROUP_BY = {
     "operation.input_speed_rpm": 100.0,
+    "bearing_rig.shaft_speed_rpm": 100.0,
     "operation.load_torque_nm": 50.0,
     "load.amplitude_nm / operation.load_torque_nm": 0.05,
 }

@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -45,9 +46,12 @@ __all__ = [
     "DATASET_FILE",
     "MANIFEST_FILE",
     "METADATA_FILE",
+    "OWN_FILES",
     "Dataset",
     "ShardedSignals",
+    "clear_directory",
     "load",
+    "open_directory",
     "read_json",
     "shard_name",
     "shard_status",
@@ -63,6 +67,44 @@ SHARDS = "shards"
 #: the files a dataset directory may hold besides its shards (a directory with others is not
 #: a dataset, and is never written into)
 OWN_FILES = (DATASET_FILE, MANIFEST_FILE, METADATA_FILE, CARD_FILE, SHARDS)
+
+
+def open_directory(d: Path) -> list[str]:
+    """The entries of a dataset directory about to be written (created when missing, with an
+    existing parent); a path that is not a directory, or a directory holding files that are not
+    a dataset's, is refused (a DatasetError naming it): a dataset is never written among other
+    files."""
+    st = path_status(d, error=DatasetError, what="dataset directory")
+    if st is None:
+        if not d.parent.is_dir():
+            raise DatasetError(f"dataset directory {str(d)!r}: its parent does not exist")
+        if not os.access(d.parent, os.W_OK):
+            raise DatasetError(f"dataset directory {str(d)!r}: cannot create it (no write access)")
+        d.mkdir()
+        return []
+    if not d.is_dir():
+        raise DatasetError(f"dataset directory {str(d)!r} exists and is not a directory")
+    if not os.access(d, os.W_OK):
+        raise DatasetError(f"dataset directory {str(d)!r}: no write access")
+    entries = [p.name for p in d.iterdir()]
+    foreign = [e for e in entries if e not in OWN_FILES and not e.startswith(".")]
+    if foreign:
+        raise DatasetError(
+            f"dataset directory {str(d)!r} holds other files ({', '.join(sorted(foreign)[:3])}"
+            f"{', ...' if len(foreign) > 3 else ''}): not a gearmon dataset; choose a new or "
+            "empty directory"
+        )
+    return entries
+
+
+def clear_directory(d: Path) -> None:
+    """Remove a dataset directory's own files (:data:`OWN_FILES`), nothing else."""
+    for e in OWN_FILES:
+        p = d / e
+        if p.is_dir() and not p.is_symlink():
+            shutil.rmtree(p)
+        elif p.exists() or p.is_symlink():
+            p.unlink()
 
 
 def shard_name(shard: int, fmt: str) -> str:

@@ -16,11 +16,13 @@ Submodules (each imported only when first used, so ``import gearmon.diagnostics`
 - :mod:`~gearmon.diagnostics.xcorr`: normalised cross-correlation with lag.
 - :mod:`~gearmon.diagnostics.synchronous_features`: pinion-synchronous features of a tooth crack
   from a record and its speed (the crack-severity classifier's input).
-- :mod:`~gearmon.diagnostics.features`: the scikit-learn transformers ``IndicatorExtractor`` and
-  ``CrackFeatures``.
+- :mod:`~gearmon.diagnostics.features`: the scikit-learn transformers ``IndicatorExtractor``,
+  ``CrackFeatures`` and ``BearingFeatures``.
 - :mod:`~gearmon.diagnostics.plots`: matplotlib figures.
 - :mod:`~gearmon.diagnostics.envelope`, :mod:`~gearmon.diagnostics.kurtogram`,
-  :mod:`~gearmon.diagnostics.bearing_diagnosis`: envelope analysis and bearing diagnosis.
+  :mod:`~gearmon.diagnostics.bearing_diagnosis`: envelope analysis and bearing diagnosis;
+  :mod:`~gearmon.diagnostics.bearing_features`: its evidence as a bearing-defect classifier's
+  features.
 
 The diagnostics never import :mod:`gearmon.simulator`.
 
@@ -80,6 +82,7 @@ _EXPORTS: dict[str, str] = {
     # features (imports scikit-learn)
     "IndicatorExtractor": "features",
     "CrackFeatures": "features",
+    "BearingFeatures": "features",
     "crack_features": "synchronous_features",
     # envelope analysis and bearing diagnosis (another module set)
     "EnvelopeOptions": "envelope",
@@ -94,6 +97,7 @@ _SUBMODULES: tuple[str, ...] = (
     "averaged_envelope",
     "averaging",
     "bearing_diagnosis",
+    "bearing_features",
     "bearing_signals",
     "envelope",
     "envelope_plots",

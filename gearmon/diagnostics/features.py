@@ -4,6 +4,9 @@
 :mod:`gearmon.diagnostics.synchronous_features` (the classifier's input: only the signal, its
 sample rate and the speed, what ``gearmon predict`` is given).
 
+:class:`BearingFeatures` turns records with their shaft speed into the bearing-defect features
+of :mod:`gearmon.diagnostics.bearing_features` (envelope evidence per strategy and fault family).
+
 :class:`IndicatorExtractor` turns a 2-D array of records (one signal per row, all sampled at
 ``fs``) into the time-domain indicators of :mod:`gearmon.diagnostics.indicators` and,
 optionally, the gear metrics of :mod:`gearmon.diagnostics.gear_metrics`, so it can open a
@@ -33,7 +36,8 @@ import numpy as np
 from sklearn.base import BaseEstimator, TransformerMixin
 from sklearn.utils.validation import check_is_fitted, validate_data
 
-from gearmon.core.kinematics import WHEELS
+from gearmon.core.kinematics import WHEELS, bearing_frequencies
+from gearmon.diagnostics.bearing_features import BEARING_FEATURE_NAMES, bearing_features
 from gearmon.diagnostics.gear_metrics import GEAR_METRIC_NAMES, gear_metrics_from_signal
 from gearmon.diagnostics.indicators import INDICATOR_NAMES, time_indicators
 from gearmon.diagnostics.synchronous_features import (
@@ -46,7 +50,7 @@ from gearmon.diagnostics.synchronous_features import (
 )
 from gearmon.errors import ParameterError, check_choice, check_positive
 
-__all__ = ["CrackFeatures", "IndicatorExtractor", "TemplateMatch", "with_speed"]
+__all__ = ["BearingFeatures", "CrackFeatures", "IndicatorExtractor", "TemplateMatch", "with_speed"]
 
 
 class IndicatorExtractor(TransformerMixin, BaseEstimator):
@@ -338,6 +342,88 @@ class TemplateMatch(TransformerMixin, BaseEstimator):
                 a[:, self._N :], a[:, self._SPEED], self.centres_hz_, self.templates_
             )
         return np.hstack([a[:, : self._N], stats])
+
+    def get_feature_names_out(self, input_features=None):
+        """Names of the output columns."""
+        check_is_fitted(self, "feature_names_out_")
+        return self.feature_names_out_.copy()
+
+
+class BearingFeatures(TransformerMixin, BaseEstimator):
+    """The bearing-defect features of each record (:data:`~gearmon.diagnostics.bearing_features.BEARING_FEATURE_NAMES`).
+
+    Input rows are ``[shaft_hz, x_0, ..., x_{n-1}]`` (:func:`with_speed`): the speed of the shaft
+    carrying the bearing's inner race [Hz] and the samples of one record at ``fs``. Nothing is
+    learnt: any record length is accepted, so a model applies to windows of another length.
+
+    Parameters
+    ----------
+    fs : float
+        Sample rate [Hz].
+    elements : int
+        Rolling elements Z.
+    element_diameter_mm, pitch_diameter_mm : float
+        Element and pitch diameters [mm].
+    contact_angle_deg : float
+        Contact angle [deg].
+
+    Examples
+    --------
+    >>> fs = 12000.0
+    >>> x = np.random.default_rng(0).standard_normal(12000)
+    >>> f = BearingFeatures(fs=fs, elements=9, element_diameter_mm=7.94, pitch_diameter_mm=39.04)
+    >>> f.fit_transform(with_speed(x, 29.95)).shape
+    (1, 69)
+    """
+
+    def __init__(
+        self,
+        fs: float | None = None,
+        elements: int | None = None,
+        element_diameter_mm: float | None = None,
+        pitch_diameter_mm: float | None = None,
+        contact_angle_deg: float = 0.0,
+    ) -> None:
+        self.fs = fs
+        self.elements = elements
+        self.element_diameter_mm = element_diameter_mm
+        self.pitch_diameter_mm = pitch_diameter_mm
+        self.contact_angle_deg = contact_angle_deg
+
+    def _bearing(self):
+        if None in (self.fs, self.elements, self.element_diameter_mm, self.pitch_diameter_mm):
+            raise ParameterError(
+                "BearingFeatures needs fs [Hz], elements, element_diameter_mm and pitch_diameter_mm"
+            )
+        check_positive("BearingFeatures fs [Hz]", self.fs)
+        return bearing_frequencies(
+            int(self.elements),
+            float(self.element_diameter_mm) * 1e-3,
+            float(self.pitch_diameter_mm) * 1e-3,
+            np.deg2rad(float(self.contact_angle_deg)),
+        )
+
+    def fit(self, X, y=None):
+        """Check the parameters and the layout; ``y`` is ignored."""
+        self._bearing()
+        a = np.asarray(X, dtype=np.float64)
+        if a.ndim != 2 or a.shape[1] < 2:
+            raise ParameterError(
+                f"BearingFeatures takes rows [shaft_hz, samples...], got {a.shape}"
+            )
+        self.feature_names_out_ = np.asarray(BEARING_FEATURE_NAMES, dtype=object)
+        return self
+
+    def transform(self, X):
+        """Features of each row [shape=(n_records, len(BEARING_FEATURE_NAMES))]."""
+        check_is_fitted(self, "feature_names_out_")
+        brg = self._bearing()
+        a = np.asarray(X, dtype=np.float64)
+        if a.ndim != 2 or a.shape[1] < 2:
+            raise ParameterError(
+                f"BearingFeatures takes rows [shaft_hz, samples...], got {a.shape}"
+            )
+        return np.vstack([bearing_features(r[1:], float(self.fs), float(r[0]), brg) for r in a])
 
     def get_feature_names_out(self, input_features=None):
         """Names of the output columns."""

@@ -1,4 +1,5 @@
-"""Vibration signals from CSV, NumPy ``.npy`` and Parquet files, whole or in windows.
+"""Vibration signals from CSV, NumPy ``.npy``, Parquet and MATLAB ``.mat`` files, whole or in
+windows.
 
 A signal file holds one or more numeric columns, optionally with a time column; the formats and
 their layouts (header or not, separator, decimal comma) are read by :mod:`gearmon.core.formats`.
@@ -236,7 +237,7 @@ def _time_column(lay: Layout, time_column: str | int | None) -> tuple[str | None
     if time_column is not None:
         name = lay.resolve(time_column, "time column")
         return name, TIME_COLUMNS.get(name.lower(), 1.0)
-    if not (lay.header or lay.kind == "parquet"):
+    if not (lay.header or lay.kind in ("parquet", "mat")):
         return None, 1.0
     lower = {c.lower(): c for c in lay.columns}
     for t, scale in TIME_COLUMNS.items():
@@ -295,7 +296,7 @@ def open_signal(
     Parameters
     ----------
     path : str or path-like
-        CSV (any other suffix), ``.npy`` or ``.parquet`` / ``.pq`` file.
+        CSV (any other suffix), ``.npy``, ``.parquet`` / ``.pq`` or ``.mat`` file.
     fs : float, optional
         Sampling rate [Hz]. With a time column too, the two must agree within
         :data:`TIME_RTOL`.
@@ -442,7 +443,8 @@ def read_signal(
     Parameters
     ----------
     path : str or path-like
-        CSV, ``.npy`` or Parquet file (see the module docstring for the accepted layouts).
+        CSV, ``.npy``, Parquet or ``.mat`` file (see the module docstring for the accepted
+        layouts).
     fs, column, time_column, exclude
         As in :func:`open_signal`.
 

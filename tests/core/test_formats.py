@@ -177,3 +177,63 @@ def test_indicator_tables_keep_their_nan_cells(tmp_path):
         read_columns(f)
     cols = read_columns(f, allow_missing=True)
     assert np.isnan(cols["kurtosis"][1:]).all() and cols["kurtosis"][0] == 3.1
+
+
+# ---------------------------------------------------------------- MATLAB .mat
+def test_mat_vectors_matrices_and_scalars(tmp_path):
+    import scipy.io
+
+    from gearmon.core.formats import Layout, read_columns
+
+    p = tmp_path / "r.mat"
+    de = np.arange(10.0)
+    scipy.io.savemat(
+        p,
+        {"X001_DE_time": de[:, None], "M": np.vstack([de, 2 * de]), "X001RPM": 1797.0, "t": "x"},
+    )
+    lay = Layout(p)
+    assert lay.kind == "mat"
+    assert lay.columns == ("X001_DE_time", "M[0]", "M[1]")
+    assert lay.scalars == {"X001RPM": 1797.0}
+    cols = read_columns(p)
+    np.testing.assert_array_equal(cols["X001_DE_time"], de)
+    np.testing.assert_array_equal(cols["M[1]"], 2 * de)
+
+
+def test_mat_refusals_name_the_file(tmp_path):
+    import scipy.io
+
+    from gearmon.core.formats import Layout, read_columns
+
+    p = tmp_path / "s.mat"
+    scipy.io.savemat(p, {"rpm": 1797.0, "name": "rig"})
+    with pytest.raises(SignalError, match=r"s.mat: no numeric vector .*scalars: rpm"):
+        Layout(p)
+    h5 = tmp_path / "v73.mat"
+    h5.write_bytes(b"MATLAB 7.3 MAT-file".ljust(512, b" ") + b"\x89HDF\r\n\x1a\n" + bytes(64))
+    with pytest.raises(SignalError, match=r"v7.3 .HDF5.*save it with -v7"):
+        Layout(h5)
+    junk = tmp_path / "junk.mat"
+    junk.write_bytes(b"MATLAB 5.0 MAT-file" + bytes(200))
+    with pytest.raises(SignalError, match=r"junk.mat: cannot read as a MATLAB .mat file"):
+        Layout(junk)
+    two = tmp_path / "two.mat"
+    scipy.io.savemat(two, {"a": np.arange(5.0), "b": np.arange(7.0)})
+    with pytest.raises(SignalError, match="differ in length"):
+        read_columns(two)
+
+
+def test_mat_signal_through_read_signal(tmp_path):
+    import scipy.io
+
+    from gearmon.diagnostics.io import read_signal
+
+    p = tmp_path / "r.mat"
+    x = np.sin(np.arange(1200) / 10.0)
+    scipy.io.savemat(p, {"X1_DE_time": x[:, None], "X1_FE_time": -x[:, None], "X1RPM": 1.0})
+    with pytest.raises(SignalError, match=r"2 signal columns .*--column"):
+        read_signal(p, fs=12000.0)
+    with pytest.raises(SignalError, match="sampling rate"):
+        read_signal(p, column="X1_DE_time")
+    sig = read_signal(p, fs=12000.0, column="X1_FE_time")
+    np.testing.assert_array_equal(sig.x, -x)

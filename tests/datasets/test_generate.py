@@ -153,6 +153,10 @@ def test_a_finished_shard_is_kept_a_damaged_one_remade(serial, tmp_path):
     generate(recipe, d, on_shard=lambda m: made.append(m["shard"]))
     assert made == [1]
     _same(out, d)
+    made.clear()  # the same dataset with overwrite: made afresh (after a simulator change)
+    generate(recipe, d, overwrite=True, on_shard=lambda m: made.append(m["shard"]))
+    assert sorted(made) == [0, 1, 2]
+    _same(out, d)
 
 
 def test_damaged_datasets_are_refused(serial, tmp_path):

@@ -148,6 +148,52 @@ def parquet_bytes(draw) -> bytes:
     return data
 
 
+@st.composite
+def mat_bytes(draw) -> bytes:
+    """MATLAB v4/v5 files of odd variables (vectors, matrices, scalars, text, cells, complex,
+    empty); sometimes truncated or with a v7.3 (HDF5) signature."""
+    import scipy.io
+
+    variables = {}
+    for j in range(draw(st.integers(0, 4))):
+        kind = draw(st.sampled_from(["vector", "vector", "matrix", "scalar", "text", "complex",
+                                     "empty", "int", "cell"]))  # fmt: skip
+        n = draw(st.integers(1, 30))
+        name = f"{draw(st.sampled_from(['X', 'DE', 'a', 'RPM']))}{j}"
+        values = np.array(draw(st.lists(FLOATS, min_size=n, max_size=n)))
+        if kind == "vector":
+            variables[name] = values[:, None] if draw(st.booleans()) else values[None, :]
+        elif kind == "matrix":
+            variables[name] = np.vstack([values, values[::-1]])
+        elif kind == "scalar":
+            variables[name] = float(values[0])
+        elif kind == "text":
+            variables[name] = draw(st.text(max_size=5))
+        elif kind == "complex":
+            variables[name] = values + 1j
+        elif kind == "int":
+            variables[name] = np.arange(n, dtype=np.int16)
+        elif kind == "cell":
+            variables[name] = np.array([values, "x"], dtype=object)
+        else:
+            variables[name] = np.zeros((0, 1))
+    buf = io.BytesIO()
+    scipy.io.savemat(
+        buf,
+        variables,
+        format=draw(st.sampled_from(["5", "4"]))
+        if all(isinstance(v, np.ndarray) and v.dtype.kind == "f" for v in variables.values())
+        else "5",
+    )
+    data = buf.getvalue()
+    cut = draw(st.integers(0, 4))
+    if cut == 0:
+        data = data[: draw(st.integers(0, len(data)))]
+    elif cut == 1:
+        data = data[:512].ljust(512, b" ") + b"\x89HDF\r\n\x1a\n" + data[520:]
+    return data
+
+
 def junk_bytes() -> st.SearchStrategy[bytes]:
     """What is not a table at all: binary garbage, empty, a lone BOM, UTF-16 text."""
     return st.one_of(

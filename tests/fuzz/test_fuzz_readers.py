@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 import pytest
-from hostile import FUZZ, csv_text, junk_bytes, npy_bytes, parquet_bytes, strict
+from hostile import FUZZ, csv_text, junk_bytes, mat_bytes, npy_bytes, parquet_bytes, strict
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -46,7 +46,8 @@ FILES = st.one_of(
     st.tuples(st.sampled_from([".csv", ".txt", ".dat"]), csv_text()),
     st.tuples(st.just(".npy"), npy_bytes()),
     st.tuples(st.sampled_from([".parquet", ".pq"]), parquet_bytes()),
-    st.tuples(st.sampled_from([".csv", ".npy", ".parquet"]), junk_bytes()),
+    st.tuples(st.just(".mat"), mat_bytes()),
+    st.tuples(st.sampled_from([".csv", ".npy", ".parquet", ".mat"]), junk_bytes()),
 )
 COLUMNS = st.one_of(
     st.none(), st.integers(-2, 5), st.sampled_from(["acc", "x", "0", "1", "time_s", "nope"])
@@ -134,3 +135,17 @@ def test_records_and_sidecars(folder, data, sidecar):
     if out is not None:
         cols, meta = out
         assert isinstance(meta, dict) and cols
+
+
+@FUZZ
+@given(
+    data=st.one_of(csv_text(), junk_bytes()),
+    required=st.sampled_from([(), ("file",), ("file", "speed_rpm"), ("0",)]),
+)
+def test_text_tables(folder, data, required):
+    path = _file(folder, ".csv", data)
+    rows = strict(lambda: formats.read_text_table(path, required=required))
+    if rows is not None:
+        assert rows and all(set(r) == set(rows[0]) for r in rows)
+        assert all(c in rows[0] for c in required)
+        assert all(isinstance(v, str) for r in rows for v in r.values())
