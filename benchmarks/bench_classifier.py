@@ -5,7 +5,9 @@ Out-of-fold class probabilities of the grouped cross-validation (the same folds 
 points of depth away from every bin edge (5, 25, 50 %), the none-vs-incipient balanced
 accuracy, and the incipient recall at the threshold on P(cracked) that calls at most 5 % of
 the none records cracked; beside each, the bound of :mod:`benchmarks.bench_ideal_detector`
-(read from its results file when present) and the datasets issue's goals.
+(read from its results file when present), the datasets issue's goals, and the bound of the
+same ideal observer when it does not know which tooth is cracked nor the start angle (no
+classifier without them can beat it).
 
 Run ``python -m benchmarks.bench_classifier --dataset DIR`` on a dataset of
 ``crack_severity`` (``gearmon dataset generate crack_severity -o DIR --jobs N``: 8.5 min on 2
@@ -62,14 +64,16 @@ def main(argv: list[str] | None = None) -> int:
     with evaluation_set(args) as d:
         ours = evaluate(d, args.jobs)
     bound_file = RESULTS / "ideal_detector.json"
-    bound = json.loads(bound_file.read_text())["bound"] if bound_file.is_file() else {}
+    saved = json.loads(bound_file.read_text()) if bound_file.is_file() else {}
+    bound = saved.get("bound", {})
+    blind = saved.get("bound_position_unknown", {})  # the same observer, crack position unknown
     goals = {
         "four_class_accuracy": -0.03,
         "four_class_accuracy_2_points_from_edges": -0.03,
         "incipient_recall_at_5_percent_false_calls": -0.05,
     }
     print(f"crack-severity classifier, {ours['records']} records, grouped 5-fold CV")
-    print(f"{'figure':<44} {'ours':>6} {'ideal':>6} {'goal':>6}")
+    print(f"{'figure':<44} {'ours':>6} {'ideal':>6} {'goal':>6} {'ideal, position unknown':>24}")
     for k, v in ours.items():
         if k == "records":
             continue
@@ -77,7 +81,11 @@ def main(argv: list[str] | None = None) -> int:
         goal = "" if b is None or k not in goals else f"{b + goals[k]:.3f}"
         if k == "four_class_accuracy_2_points_from_edges" and b is not None:
             goal = f"{max(0.95, b + goals[k]):.3f}"
-        print(f"{k:<44} {v:6.3f} {'' if b is None else f'{b:6.3f}':>6} {goal:>6}")
+        u = blind.get(k)
+        print(
+            f"{k:<44} {v:6.3f} {'' if b is None else f'{b:6.3f}':>6} {goal:>6} "
+            f"{'' if u is None else f'{u:6.3f}':>24}"
+        )
     return 0
 
 

@@ -19,6 +19,15 @@ cracked tooth, the load and the phase does better.
    every bin edge, the none-vs-incipient balanced accuracy, and the incipient recall at the
    threshold that calls 5 % of the none records cracked.
 
+3. The same observer without the crack's position (``unknown_position``): it knows the twin and
+   the signature's shape, but not which tooth is cracked nor the angle the record starts at,
+   so it takes the largest match over every rotation of the signature within the revolution
+   (the signature's TSA, 2048 angles; a generalised likelihood-ratio test). Its statistic's
+   distributions are drawn by Monte Carlo in the TSA domain, where the noise is white and the
+   signature keeps the d' of the record, and the classes are called from their densities. A
+   classifier that is told neither the tooth nor the start angle cannot beat it: this is the
+   bound the classifier's figures are compared with beside the first.
+
 Run ``python -m benchmarks.bench_ideal_detector [--conditions 24] [--duration 1.0]``.
 """
 
@@ -38,6 +47,7 @@ from joblib import Parallel, delayed
 from scipy.stats import norm
 
 from gearmon.datasets.recipe import load_recipe
+from gearmon.diagnostics.tsa import synchronous_average
 from gearmon.simulator import simulate
 from gearmon.simulator.simulation.labels import SEVERITY_CLASSES, SEVERITY_EDGES_PERCENT
 
@@ -87,7 +97,14 @@ def condition_d_primes(recipe, index: int, duration: float) -> dict:
         d: float(np.dot(ref, v) / (np.linalg.norm(ref) * np.linalg.norm(v)))
         for d, v in deltas.items()
     }
-    return {"index": index, "d_prime": out, "corr_with_5": corr}
+    rpm = float(np.mean(base.section("operation").speed_range_rpm))
+    tsa = synchronous_average(ref, float(sensor.sample_rate_hz), shaft_hz=rpm / 60.0).average
+    return {
+        "index": index,
+        "d_prime": out,
+        "corr_with_5": corr,
+        "signature": (tsa / np.linalg.norm(tsa)).tolist(),
+    }
 
 
 def _class_of(depth: np.ndarray) -> np.ndarray:
@@ -152,6 +169,65 @@ def ideal_figures(curves: list[dict]) -> dict:
     }
 
 
+#: the recipe's depth ranges of the cracked classes [%] (none: half at 0, half U(0, 5))
+_RANGES = {1: (5.0, 25.0), 2: (25.0, 50.0), 3: (50.0, 70.0)}
+
+
+def _draw(rng, k: int, size: int, u: np.ndarray, dd: np.ndarray, dp: np.ndarray) -> tuple:
+    """Depths of class ``k`` and the position-unknown statistic of ``size`` TSA-domain records:
+    the signature ``u`` (unit norm) at a random rotation, scaled to d'(depth), in white noise."""
+    if k == 0:
+        depth = np.where(rng.random(size) < 0.5, 0.0, rng.uniform(0.0, 5.0, size))
+    else:
+        depth = rng.uniform(*_RANGES[k], size)
+    m = u.size
+    a = np.interp(depth, dd, dp)
+    x = rng.standard_normal((size, m))
+    shift = rng.integers(0, m, size)
+    x += a[:, None] * u[(np.arange(m)[None, :] - shift[:, None]) % m]
+    spec = np.conj(np.fft.rfft(u))
+    return depth, np.fft.irfft(np.fft.rfft(x, axis=1) * spec, n=m, axis=1).max(axis=1)
+
+
+def unknown_position_figures(curves: list[dict], *, n: int = 4000, seed: int = 0) -> dict:
+    """The bound's figures for the observer that does not know the crack's position (module
+    docstring, 3): Monte Carlo per condition, ``n`` records per class to estimate the class
+    densities of its statistic and ``n`` more to score the calls."""
+    rng = np.random.default_rng(seed)
+    edges = np.asarray(SEVERITY_EDGES_PERCENT)
+    acc, acc_far, bal, rec5 = [], [], [], []
+    for c in curves:
+        u = np.asarray(c["signature"])
+        dd = np.array([0.0, *sorted(c["d_prime"])])
+        dp = np.array([0.0, *[c["d_prime"][k] for k in sorted(c["d_prime"])]])
+
+        fit = [_draw(rng, k, n, u, dd, dp)[1] for k in range(4)]
+        bins = np.quantile(np.concatenate(fit), np.linspace(0, 1, 201))
+        bins[0], bins[-1] = -np.inf, np.inf
+        dens = np.array([np.histogram(t, bins)[0] + 0.5 for t in fit])  # equal class sizes
+        scored = [_draw(rng, k, n, u, dd, dp) for k in range(4)]
+        right = far_right = far_n = 0.0
+        for k, (depth, t) in enumerate(scored):
+            call = np.argmax(dens[:, np.clip(np.searchsorted(bins, t) - 1, 0, 199)], axis=0)
+            far = (np.min(np.abs(depth[:, None] - edges[None, :]), axis=1) >= 2.0) | (depth == 0)
+            right += np.mean(call == k) / 4
+            far_right += np.sum((call == k) & far)
+            far_n += np.sum(far)
+        acc.append(right)
+        acc_far.append(far_right / far_n)
+        t0, t1 = scored[0][1], scored[1][1]
+        tau = np.quantile(t0, 0.95)
+        rec5.append(float(np.mean(t1 > tau)))
+        grid = np.quantile(np.concatenate([t0, t1]), np.linspace(0, 1, 401))
+        bal.append(float(max(0.5 * (np.mean(t0 <= g) + np.mean(t1 > g)) for g in grid)))
+    return {
+        "four_class_accuracy": float(np.mean(acc)),
+        "four_class_accuracy_2_points_from_edges": float(np.mean(acc_far)),
+        "none_vs_incipient_balanced_accuracy": float(np.mean(bal)),
+        "incipient_recall_at_5_percent_false_calls": float(np.mean(rec5)),
+    }
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--conditions", type=int, default=24)
@@ -190,13 +266,15 @@ def main(argv: list[str] | None = None) -> int:
         if issue and abs(ratio - 1) > 0.10:
             status = 1
     figures = ideal_figures(curves)
+    unknown = unknown_position_figures(curves)
     for k, v in figures.items():
-        print(f"bound: {k} {v:.3f}")
+        print(f"bound: {k} {v:.3f}; position unknown {unknown[k]:.3f}")
     print("check d' within 10 % of the issue's: " + ("met" if status == 0 else "NOT met"))
     RESULTS.mkdir(exist_ok=True)
     record = {
         "d_prime": summary,
         "bound": figures,
+        "bound_position_unknown": unknown,
         "conditions": len(curves),
         "classes": list(SEVERITY_CLASSES),
     }
