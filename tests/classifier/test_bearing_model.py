@@ -122,7 +122,9 @@ def test_grouped_cv_of_the_rig_dataset(rig_model):
         )
     assert ds.manifest["machine"]["teeth"] == [] and ds.manifest["machine"]["kind"] == "bearing_rig"
     assert report.classes == ("inner", "none", "outer")
-    assert report.cv_accuracy >= 0.85  # measured 1.0: 0.3 mm defects, 1-10 m/s^2 background
+    assert (
+        report.cv_accuracy >= 0.85
+    )  # measured 0.97 (one healthy called outer): 0.2-0.5 mm, 1-10 m/s^2
     assert model.info.features == BEARING_FEATURE_NAMES and model.info.teeth == ()
     with pytest.raises(ModelError, match="names no gear teeth"):
         train(ds, "crack_severity", folds=3)

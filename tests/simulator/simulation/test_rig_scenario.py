@@ -103,7 +103,7 @@ def test_record_is_the_rigs_housing_acceleration_decimated():
     )  # fmt: skip
     other = acquisition.decimate(resp.housing_acceleration[first:, 1], d, 12000)
     err = np.sqrt(np.mean((r.signal - other) ** 2)) / np.sqrt(np.mean(other**2))
-    assert err < 0.02  # measured 0.6 %: the trapezoidal acceleration vs the second difference
+    assert err < 0.01  # measured 0.22 %: the Newmark acceleration vs the second difference
 
 
 def test_internal_rate_converges():
