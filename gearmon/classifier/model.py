@@ -45,6 +45,7 @@ import dataclasses
 import json
 import math
 import os
+import warnings
 import zipfile
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -80,7 +81,7 @@ from gearmon.diagnostics.synchronous_features import (
     TEMPLATE_FEATURE_NAMES,
     samples_per_revolution,
 )
-from gearmon.errors import GearmonError
+from gearmon.errors import GearmonError, GearmonWarning
 
 __all__ = [
     "BEARING_GEOMETRY",
@@ -446,8 +447,19 @@ def _train(dataset, target, folds, jobs, seed, features):
     )  # fmt: skip
     template, model = pipe.named_steps.get("template"), pipe.named_steps["model"]
     if kind == "classification":
+        counts = {c: int(np.sum(y == c)) for c in classes}
+        rare = min(counts, key=counts.get)
+        if counts[rare] < folds:
+            warnings.warn(
+                f"class {rare!r} has {counts[rare]} record(s), fewer than the {folds} folds: "
+                "some folds test none of it (use fewer --folds or more records)",
+                GearmonWarning,
+                stacklevel=3,
+            )
         splitter = StratifiedGroupKFold(n_splits=folds, shuffle=True, random_state=seed)
-        split = splitter.split(X, y, groups)
+        with warnings.catch_warnings():  # said above, in our words
+            warnings.filterwarnings("ignore", "The least populated class", UserWarning)
+            split = list(splitter.split(X, y, groups))
     else:
         split = GroupKFold(n_splits=folds).split(X, y, groups)
     oof = np.empty(len(y), dtype=object if kind == "classification" else np.float64)
@@ -460,7 +472,7 @@ def _train(dataset, target, folds, jobs, seed, features):
         else:
             t = clone(template).fit(X[train_idx], y[train_idx])
             z_train, z_test = t.transform(X[train_idx]), t.transform(X[test_idx])
-        m = clone(model).fit(z_train, y[train_idx])
+        m = clone(model).fit(_no_empty_columns(z_train), y[train_idx])
         oof[test_idx] = m.predict(z_test)
         if proba is not None:  # columns in the order of ``classes``, whichever the fold saw
             cols = [classes.index(str(c)) for c in m.classes_]
@@ -508,10 +520,10 @@ def _train(dataset, target, folds, jobs, seed, features):
     hz = meta["speed_rpm"].to_numpy(dtype=np.float64) / 60.0
     pipe.named_steps["features"].fit(with_speed(dataset.signals[:1], float(hz.min())))
     if template is None:
-        model.fit(X, y)
+        model.fit(_no_empty_columns(X), y)
     else:
         template.fit(X, y)
-        model.fit(template.transform(X), y)
+        model.fit(_no_empty_columns(template.transform(X)), y)
     speeds = meta["speed_rpm"].to_numpy(dtype=np.float64)
     window = man["signal"]["samples"] / fs
     info = ModelInfo(
@@ -533,6 +545,20 @@ def _train(dataset, target, folds, jobs, seed, features):
         n_records=len(y),
     )
     return TrainedModel(pipe, info), report
+
+
+def _no_empty_columns(z: np.ndarray) -> np.ndarray:
+    """``z`` with every column that is NaN in all rows set to 0 (a constant, which the trees
+    never split on, as on a column of no values). scikit-learn 1.9's histogram binning fails on
+    a column of NaN only (``sliding_window_view`` of no distinct values), which a small dataset
+    gives: the template columns with fewer than 5 strong records, a mesh harmonic above every
+    record's Nyquist order."""
+    empty = np.all(np.isnan(z), axis=0)
+    if not empty.any():
+        return z
+    out = np.array(z, dtype=np.float64)
+    out[:, empty] = 0.0
+    return out
 
 
 def save_model(

@@ -17,7 +17,9 @@ sample rate is an error naming it.
 The directory written has the layout of :mod:`gearmon.datasets.store` (``dataset.json``,
 ``shards/``, ``metadata.parquet``, ``manifest.json``, ``README.md``), with the recipe replaced
 by the labels table (its SHA-256 and each file's are the dataset's identity), every file written
-atomically; an existing dataset is replaced only with ``overwrite``.
+atomically, the manifest last; an existing dataset is replaced only with ``overwrite``, but an
+interrupted import of the same inputs (no manifest yet) is simply made again by the same
+command.
 """
 
 from __future__ import annotations
@@ -91,8 +93,17 @@ def _inside(root: Path, name: str, where: str) -> Path:
     return p
 
 
-def _prepare(d: Path, overwrite: bool) -> None:
-    if store.open_directory(d) and not overwrite:
+def _prepare(d: Path, identity: Mapping[str, Any], overwrite: bool) -> None:
+    """Make ``d`` ready: new, empty, an unfinished import of the same inputs (made again), or
+    with ``overwrite`` any dataset."""
+    entries = store.open_directory(d)
+    unfinished = (
+        (d / store.DATASET_FILE).is_file()
+        and not (d / store.MANIFEST_FILE).is_file()
+        and store.read_json(d / store.DATASET_FILE, "dataset description").get("identity")
+        == dict(identity)
+    )
+    if entries and not (overwrite or unfinished):
         raise DatasetError(f"dataset directory {str(d)!r} holds a dataset; use --overwrite")
     store.clear_directory(d)
 
@@ -224,13 +235,13 @@ def import_records(
     assert rate is not None
     signals = np.vstack(windows)
     d = Path(output).absolute()
-    _prepare(d, overwrite)
     identity = {
         "recipe": f"import:{lab}",
         "recipe_sha256": digest.hexdigest(),
         "window_s": float(window_s),
         "column": None if column is None else str(column),
     }
+    _prepare(d, identity, overwrite)
     store.write_json(d / store.DATASET_FILE, {"identity": identity, "gearmon_version": __version__})
     (d / store.SHARDS).mkdir(exist_ok=True)
     shards = []

@@ -25,6 +25,7 @@ order), ``signals`` (a lazy 2-D array over the shards, memory-mapped for ``.npy`
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import shutil
@@ -309,9 +310,13 @@ def load(directory: str | os.PathLike[str], *, verify: bool = False) -> Dataset:
     d = _dataset_dir(directory)
     if not (d / MANIFEST_FILE).is_file():
         if (d / DATASET_FILE).is_file():
+            how = "generate"
+            with contextlib.suppress(DatasetError, AttributeError):
+                ident = read_json(d / DATASET_FILE, "dataset description").get("identity") or {}
+                how = "import" if str(ident.get("recipe", "")).startswith("import:") else how
             raise DatasetError(
                 f"dataset {str(d)!r} is not finished (no manifest.json): run the same "
-                "gearmon dataset generate command again to complete it"
+                f"gearmon dataset {how} command again to complete it"
             )
         raise DatasetError(f"{str(d)!r} is not a gearmon dataset (no manifest.json)")
     manifest = read_json(d / MANIFEST_FILE, "manifest")

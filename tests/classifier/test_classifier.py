@@ -172,3 +172,17 @@ def test_train_and_predict_on_csv(small_dataset, tmp_path):
     ).to_csv(disp, index=False)
     done = _gearmon("predict", str(model), str(disp), "--rpm", "1500")
     assert done.returncode == 2 and "is not an acceleration" in done.stderr
+
+
+def test_a_feature_with_no_value_in_a_fold_does_not_stop_training(tmp_path):
+    """Too few strong records for a template: its columns are NaN in every row, which the
+    trees' binning (scikit-learn 1.9) cannot take; they become a constant instead (found by
+    the command-line fuzz)."""
+    d = tmp_path / "tiny"
+    recipe = load_recipe(
+        write_recipe(d / "recipe", RECIPE.replace("n_records = 5", "n_records = 6"))
+    )
+    generate(recipe, d / "data")
+    model, report = train(load(d / "data"), "crack_severity", folds=2)
+    assert report.n_records == 12 and 0.0 <= report.cv_accuracy <= 1.0  # each fold: < 5 strong
+    assert model.pipeline.named_steps["template"].templates_.shape[0] == 1  # all 12: one

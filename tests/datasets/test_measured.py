@@ -112,3 +112,20 @@ def test_import_command_exit_status(files, tmp_path):
     assert "2 records of 500 samples at 1000 Hz in 1 groups; condition: healthy 2" in p.stdout
     p = subprocess.run([*run, "-o", str(out)], capture_output=True, text=True)
     assert p.returncode == 2 and "use --overwrite" in p.stderr and "Traceback" not in p.stderr
+
+
+def test_an_interrupted_import_is_made_again_by_the_same_command(files, tmp_path):
+    d, _, _ = files
+    labels = tmp_path / "labels.csv"
+    labels.write_text("file,speed_rpm,label\nb.csv,1797,healthy\n")
+    out = tmp_path / "ds"
+    import_records(d, labels, out, window_s=0.5)
+    (out / "manifest.json").unlink()  # killed before its last write
+    with pytest.raises(DatasetError, match="run the same gearmon dataset import command"):
+        load(out)
+    import_records(d, labels, out, window_s=0.5)  # no --overwrite needed
+    assert len(load(out)) == 2
+    labels.write_text("file,speed_rpm,label\nb.csv,1797,bearing\n")  # other inputs: refused
+    (out / "manifest.json").unlink()
+    with pytest.raises(DatasetError, match="use --overwrite"):
+        import_records(d, labels, out, window_s=0.5)

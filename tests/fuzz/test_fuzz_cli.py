@@ -13,7 +13,11 @@ error is one line starting with ``gearmon``; a ``--json`` result is valid JSON; 
 
 ``demo`` gets only hostile ``--output`` values (a valid one runs the whole demo, 3 s, and is
 covered by ``make demo`` and its test); ``simulate`` always gets a ``--max-steps`` of at most
-3e5 so that a run stays short.
+3e5 so that a run stays short. A command with actions (``dataset``) gets one of them (now and
+then an unknown one) and that action's options; ``dataset generate`` always gets a ``--limit``
+of at most 2 records, and no command gets ``--jobs`` or ``--scheduler`` (worker processes and
+a cluster address to dial). The datasets commands read a tiny dataset, a model trained on it,
+recipes and labels tables, valid and hostile.
 """
 
 from __future__ import annotations
@@ -83,6 +87,24 @@ def folder(tmp_path_factory):
     (d / "link_out.csv").symlink_to(d / "taken.csv")
     (d / "readonly").mkdir()
     os.chmod(d / "readonly", 0o555)
+    # the datasets commands: a tiny recipe, its dataset, a model trained on it, labels tables
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "datasets"))
+    from tiny_recipe import RECIPE, write_recipe
+
+    from gearmon.classifier.model import save_model, train
+    from gearmon.datasets.generate import generate
+    from gearmon.datasets.recipe import load_recipe
+    from gearmon.datasets.store import load
+
+    recipe = write_recipe(d / "recipe", RECIPE.replace("n_records = 5", "n_records = 6"))
+    generate(load_recipe(recipe), d / "ds")
+    save_model(train(load(d / "ds"), "crack_severity", folds=2)[0], d / "model.skops")
+    (d / "labels.csv").write_text("file,speed_rpm,label\nsignal.csv,1500,healthy\n")
+    (d / "labels_bad.csv").write_text("file,speed_rpm,label\n../x.csv,fast,broken\n")
+    (d / "notmodel.skops").write_bytes(b"PK\x03\x04" + os.urandom(60))
     return d
 
 
@@ -144,11 +166,46 @@ def output_path(draw, folder, good: tuple[str, ...] = (".csv",)) -> str:
     }[kind])  # fmt: skip
 
 
-def _candidates(action: argparse.Action, folder, draw) -> list[str]:
+#: dataset directories, recipes, labels tables and model files for the datasets commands
+DIRECTORIES = ["ds", "recipe", "adir.csv", "signal.csv", "missing", "fifo.csv", "readonly"]
+RECIPES = ["recipe/tiny.toml", "demo", "crack_severity", "junk.toml", "scen.toml", "nope",
+           "adir.csv", "fifo.csv", "binary.csv"]  # fmt: skip
+LABELS = ["labels.csv", "labels.csv", "labels_bad.csv", "binary.csv", "empty.csv", "utf16.csv",
+          "adir.csv", "fifo.csv", "missing.csv", "signal.csv"]  # fmt: skip
+MODELS = ["model.skops", "model.skops", "notmodel.skops", "binary.csv", "empty.csv", "adir.csv",
+          "missing.skops"]  # fmt: skip
+
+
+def _directory(draw, folder) -> str:
+    """A dataset directory to write: mostly new, else one that exists or cannot be."""
+    if draw(st.integers(0, 2)):
+        return str(folder / f"dsout{next(_COUNTER)}")
+    return str(folder / draw(st.sampled_from(DIRECTORIES)))
+
+
+def _candidates(action: argparse.Action, folder, draw, command: str = "") -> list[str]:
     """What one value of ``action`` may be: typical, extreme and nonsense, by its role."""
     dest = action.dest
     if action.choices is not None:
         return [*sorted(map(str, action.choices)), "x", ""]
+    if dest == "output" and command in ("dataset generate", "dataset import"):
+        return [_directory(draw, folder) for _ in range(3)]
+    if dest == "output" and command == "train":
+        return [draw(output_path(folder, (".skops",))) for _ in range(3)]
+    if dest == "output" and command == "dataset scenario":
+        return [draw(output_path(folder, (".toml",))) for _ in range(3)]
+    if dest == "confusion":
+        return [draw(output_path(folder, (".png",))) for _ in range(3)]
+    if dest in ("dataset", "directory", "files"):
+        return [str(folder / n) for n in DIRECTORIES] + [str(folder)] * 2
+    if dest == "recipe":
+        return [str(folder / n) if "." in n or "/" in n else n for n in RECIPES]
+    if dest == "labels":
+        return [str(folder / n) for n in LABELS]
+    if dest == "model":
+        return [str(folder / n) for n in MODELS]
+    if dest == "limit":
+        return ["1", "2", "0", "-1", "x"]
     if dest == "plot":
         return [draw(output_path(folder, (".png", ".svg"))) for _ in range(3)]
     if dest == "output":
@@ -187,13 +244,13 @@ def _accepted(action: argparse.Action, text: str) -> bool:
     return True
 
 
-def _value(draw, action: argparse.Action, folder) -> list[str]:
+def _value(draw, action: argparse.Action, folder, command: str = "") -> list[str]:
     """Values for one option or positional: mostly ones its type accepts, sometimes not."""
     nargs = action.nargs
     count = 2 if nargs == 2 else 1
     if nargs in ("+", "*"):
         count = draw(st.integers(1 if nargs == "+" else 0, 3))
-    every = _candidates(action, folder, draw)
+    every = _candidates(action, folder, draw, command)
     valid = [c for c in every if _accepted(action, c)]
     out = []
     for _ in range(count):
@@ -215,12 +272,21 @@ def command_line(draw, folder, command: str) -> list[str]:
             str(folder / "nope" / "x"), str(folder / "taken.csv" / "x"),
             *([] if os.geteuid() == 0 else [str(folder / "readonly" / "x")]),  # root writes anyway
         ]))] + (["--overwrite"] if draw(st.booleans()) else [])  # fmt: skip
+    head = [command]
+    nested = [a for a in sub._actions if isinstance(a, argparse._SubParsersAction)]
+    if nested:  # dataset ACTION: one of its actions (now and then a bad one), then its options
+        name = draw(st.sampled_from([*nested[0].choices, *nested[0].choices, "x"]))
+        if name not in nested[0].choices:
+            return [command, name]
+        sub, head, command = nested[0].choices[name], [command, name], f"{command} {name}"
     positionals = [a for a in sub._actions if not a.option_strings]
     options = [a for a in sub._actions if a.option_strings and a.dest != "help"]
+    # no worker processes or cluster in the fuzz (a scheduler address would be dialled)
+    options = [a for a in options if a.dest not in ("jobs", "scheduler")]
     parts: list[list[str]] = []
     for a in positionals:
         if draw(st.integers(0, 19)):  # now and then a positional is left out
-            parts.append(_value(draw, a, folder))
+            parts.append(_value(draw, a, folder, command))
     chosen = set()
     for a in options:
         # a required option almost always, any other one time in three
@@ -236,11 +302,14 @@ def command_line(draw, folder, command: str) -> list[str]:
         if a.dest not in chosen:
             continue
         flag = draw(st.sampled_from(a.option_strings))
-        parts.append([flag] if a.nargs == 0 else [flag, *_value(draw, a, folder)])
+        parts.append([flag] if a.nargs == 0 else [flag, *_value(draw, a, folder, command)])
     if command == "simulate":
         parts.append(["--max-steps", draw(st.sampled_from(["1e3", "3e4", "3e5", "3e5", "0"]))])
+    if command == "dataset generate":  # a record or two, whatever the recipe
+        parts = [p for p in parts if p[0] != "--limit"]
+        parts.append(["--limit", draw(st.sampled_from(["1", "2", "0", "x"]))])
     order = draw(st.permutations(range(len(parts))))
-    argv = [command]
+    argv = list(head)
     for i in order:
         argv += parts[i]
     return argv
