@@ -268,3 +268,22 @@ def test_every_cross_module_compiled_call_is_guarded():
         if need - listed:
             missing[m] = sorted(Path(p).stem for p in need - listed)
     assert missing == {}
+
+
+#: what the repository's top level holds (a stray directory, a fuzz run's output written into
+#: the working tree, fails here before it is committed)
+TOP_LEVEL = {".ci", ".gitignore", "Makefile", "README.md", "benchmarks", "datasets", "docs",
+             "gearmon", "notebooks", "pyproject.toml", "simulator", "tests"}  # fmt: skip
+
+
+def test_the_repository_holds_only_its_own_top_level_entries():
+    import subprocess
+
+    repo = ROOT.parent
+    if not (repo / ".git").exists():
+        pytest.skip("not a git checkout")
+    listed = subprocess.run(
+        ["git", "ls-files", "--cached", "--others", "--exclude-standard"],
+        cwd=repo, capture_output=True, text=True, check=True,
+    ).stdout.splitlines()  # fmt: skip
+    assert {p.split("/", 1)[0] for p in listed} <= TOP_LEVEL

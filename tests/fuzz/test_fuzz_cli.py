@@ -331,7 +331,8 @@ def _run(argv: list[str]) -> tuple[int, str, str]:
 @given(data=st.data())
 def test_every_command_line_ends_in_0_or_2(folder, command, data):
     argv = data.draw(command_line(folder, command))
-    status, out, err = _run(argv)
+    with contextlib.chdir(folder):  # a relative output (drawn text) lands in the folder
+        status, out, err = _run(argv)
     assert status in (0, 2), (argv, status, err)
     assert "Traceback" not in err and "Traceback" not in out, (argv, err)
     if status == 2:
