@@ -25,7 +25,7 @@ from gearmon.classifier.model import (
 from gearmon.datasets.generate import generate
 from gearmon.datasets.recipe import load_recipe
 from gearmon.datasets.store import Dataset, load
-from gearmon.errors import OutputError
+from gearmon.errors import GearmonWarning, OutputError
 
 # the tiny recipe of the dataset tests (tests/datasets/tiny_recipe.py)
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "datasets"))
@@ -183,6 +183,7 @@ def test_a_feature_with_no_value_in_a_fold_does_not_stop_training(tmp_path):
         write_recipe(d / "recipe", RECIPE.replace("n_records = 5", "n_records = 6"))
     )
     generate(recipe, d / "data")
-    model, report = train(load(d / "data"), "crack_severity", folds=2)
+    with pytest.warns(GearmonWarning, match="class 'incipient' has 1 record.*2 folds"):
+        model, report = train(load(d / "data"), "crack_severity", folds=2)
     assert report.n_records == 12 and 0.0 <= report.cv_accuracy <= 1.0  # each fold: < 5 strong
     assert model.pipeline.named_steps["template"].templates_.shape[0] == 1  # all 12: one
