@@ -27,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
+from gearmon.core.formats import Layout
 from gearmon.diagnostics.bearing_diagnosis import diagnose_bearing
 from gearmon.diagnostics.envelope import EnvelopeOptions
 from gearmon.diagnostics.io import read_signal
@@ -67,9 +68,8 @@ def _model(work: Path, rate: str, jobs: int) -> tuple[Path, dict]:
 
 
 def _rpm(path: Path, number: str) -> float:
-    import scipy.io
-
-    return float(np.ravel(scipy.io.loadmat(path)[f"X{int(number):03d}RPM"])[0])
+    """The speed the file records (its 1 x 1 variable XnnnRPM), read by gearmon's .mat reader."""
+    return Layout(path).scalars[f"X{int(number):03d}RPM"]
 
 
 def main(argv: list[str] | None = None) -> int:

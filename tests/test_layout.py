@@ -277,13 +277,21 @@ TOP_LEVEL = {".ci", ".gitignore", "Makefile", "README.md", "benchmarks", "datase
 
 
 def test_the_repository_holds_only_its_own_top_level_entries():
-    import subprocess
+    """Every top-level entry of the checkout is one of TOP_LEVEL or ignored by .gitignore (a
+    stray file would be committed with the next ``git add -A``)."""
+    import fnmatch
 
     repo = ROOT.parent
-    if not (repo / ".git").exists():
-        pytest.skip("not a git checkout")
-    listed = subprocess.run(
-        ["git", "ls-files", "--cached", "--others", "--exclude-standard"],
-        cwd=repo, capture_output=True, text=True, check=True,
-    ).stdout.splitlines()  # fmt: skip
-    assert {p.split("/", 1)[0] for p in listed} <= TOP_LEVEL
+    ignored = [
+        ln.strip().rstrip("/")
+        for ln in (repo / ".gitignore").read_text().splitlines()
+        if ln.strip() and not ln.startswith(("#", "!")) and "/" not in ln.strip().rstrip("/")
+    ]
+    stray = [
+        p.name
+        for p in repo.iterdir()
+        if p.name not in TOP_LEVEL
+        and p.name != ".git"
+        and not any(fnmatch.fnmatch(p.name, pat) for pat in ignored)
+    ]
+    assert stray == []

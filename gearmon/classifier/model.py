@@ -72,6 +72,7 @@ from threadpoolctl import threadpool_limits
 
 from gearmon import __version__
 from gearmon.core.files import atomic_path, check_output
+from gearmon.core.kinematics import BEARING_GEOMETRY
 from gearmon.core.units import STANDARD_GRAVITY, quantity_of
 from gearmon.datasets.store import Dataset
 from gearmon.diagnostics.bearing_features import BEARING_FEATURE_NAMES
@@ -84,7 +85,6 @@ from gearmon.diagnostics.synchronous_features import (
 from gearmon.errors import GearmonError, GearmonWarning
 
 __all__ = [
-    "BEARING_GEOMETRY",
     "FEATURE_SETS",
     "TARGETS",
     "TRUSTED",
@@ -117,8 +117,6 @@ FEATURE_SETS = {
     "condition": "crack",
     "crack_depth_percent": "crack",
 }
-#: the bearing geometry a bearing-defect model keeps
-BEARING_GEOMETRY = ("elements", "element_diameter_mm", "pitch_diameter_mm", "contact_angle_deg")
 #: standard gravity [m/s^2] (a signal in g is converted)
 G = STANDARD_GRAVITY
 #: the only types a model file may hold: :func:`load_model` reads the file's skops schema and
@@ -285,8 +283,7 @@ def build_pipeline(
     else:
         model = HistGradientBoostingRegressor(random_state=seed, min_samples_leaf=leaf)
     if bearing is not None:
-        geometry = {k: bearing[k] for k in BEARING_GEOMETRY}
-        return Pipeline([("features", BearingFeatures(fs=fs, **geometry)), ("model", model)])
+        return Pipeline([("features", _bearing_stage(fs, bearing)), ("model", model)])
     if teeth is None:
         raise ModelError("a crack model needs the pinion's teeth")
     template = TemplateMatch() if kind == "classification" else TemplateMatch(strong=())
@@ -299,6 +296,11 @@ def build_pipeline(
     )
 
 
+def _bearing_stage(fs: float, bearing: Mapping[str, Any]) -> BearingFeatures:
+    """The bearing features of a bearing's geometry (a manifest's or a model's entry)."""
+    return BearingFeatures(fs=fs, **{k: bearing[k] for k in BEARING_GEOMETRY})
+
+
 def _bearing_block(signals: np.ndarray, shaft_hz: np.ndarray, stage: BearingFeatures) -> np.ndarray:
     return stage.transform(with_speed(signals, shaft_hz))
 
@@ -309,8 +311,7 @@ def dataset_bearing_features(
     """The bearing features of every record of ``dataset`` (rows in index order; the speed of
     the shaft carrying the bearing is the metadata's ``speed_rpm``)."""
     hz = dataset.metadata["speed_rpm"].to_numpy(dtype=np.float64) / 60.0
-    stage = BearingFeatures(fs=dataset.fs, **{k: bearing[k] for k in BEARING_GEOMETRY})
-    stage.fit(with_speed(np.zeros((1, 2)), 1.0))
+    stage = _bearing_stage(dataset.fs, bearing).fit(with_speed(np.zeros((1, 2)), 1.0))
     parts = Parallel(n_jobs=jobs)(
         delayed(_bearing_block)(dataset.signals[s : s + batch], hz[s : s + batch], stage)
         for s in range(0, len(dataset), batch)

@@ -211,13 +211,7 @@ def _import(args: argparse.Namespace) -> int:
     if args.bearing is not None:
         from gearmon.simulator.scenario import load_bearing
 
-        b = load_bearing(args.bearing)
-        bearing = {
-            "elements": b.elements,
-            "element_diameter_mm": b.element_diameter_mm,
-            "pitch_diameter_mm": b.pitch_diameter_mm,
-            "contact_angle_deg": b.contact_angle_deg,
-        }
+        bearing = load_bearing(args.bearing).geometry()
     manifest = import_records(
         args.files,
         args.labels,

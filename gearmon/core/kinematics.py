@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from gearmon.errors import GeometryError, check_positive
 
 __all__ = [
+    "BEARING_GEOMETRY",
     "WHEELS",
     "BearingFrequencies",
     "bearing_frequencies",
@@ -19,6 +20,10 @@ __all__ = [
     "gear_frequencies",
     "hunting_period_revolutions",
 ]
+
+#: What a rolling bearing's kinematics need, as the scenario's ``[bearing]`` keys name it (the
+#: geometry a dataset's manifest records and a bearing-defect model keeps)
+BEARING_GEOMETRY = ("elements", "element_diameter_mm", "pitch_diameter_mm", "contact_angle_deg")
 
 #: The two wheels of a spur pair, in the order of every (pinion, gear) pair of values: the pinion
 #: on the input shaft, the gear on the output shaft.

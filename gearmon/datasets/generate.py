@@ -386,16 +386,7 @@ def _finish(d: Path, recipe: Recipe, identity: dict, shards: list[dict]) -> dict
     machine = {
         "teeth": [] if first.gear_pair is None else list(first.gear_pair.teeth),
         "kind": first.kind,
-        "bearings": [
-            {
-                "gear": b.gear,
-                "elements": b.elements,
-                "element_diameter_mm": b.element_diameter_mm,
-                "pitch_diameter_mm": b.pitch_diameter_mm,
-                "contact_angle_deg": b.contact_angle_deg,
-            }
-            for b in first.bearings
-        ],
+        "bearings": [{"gear": b.gear, **b.geometry()} for b in first.bearings],
     }
     manifest = {
         "identity": identity,

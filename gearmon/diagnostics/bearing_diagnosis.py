@@ -491,9 +491,16 @@ def evaluate_ses(
 
 
 def default_strategies(
-    x: np.ndarray, fs: float, bearing: BearingFrequencies, shaft_hz: float
+    x: np.ndarray,
+    fs: float,
+    bearing: BearingFrequencies,
+    shaft_hz: float,
+    *,
+    residual: np.ndarray | None = None,
 ) -> list[tuple[str, np.ndarray, str, tuple[float, float]]]:
-    """``(name, signal, preprocess, band)`` of the default strategies (see module docstring).
+    """``(name, signal, preprocess, band)`` of the default strategies (see module docstring);
+    ``residual``: ``x``'s AR residual (:func:`~gearmon.diagnostics.envelope.linear_prediction_residual`)
+    when the caller has it already.
 
     References
     ----------
@@ -502,7 +509,7 @@ def default_strategies(
     """
     nyq = fs / 2.0
     top = min(nyq, rolloff_frequency(x, fs))
-    res = linear_prediction_residual(x)
+    res = linear_prediction_residual(x) if residual is None else residual
     kg = fast_kurtogram(res, fs)
     choice = select_band(
         kg,
@@ -524,6 +531,7 @@ def diagnose_bearing(
     options: EnvelopeOptions,
     snr_db: float = 10.0,
     min_agreement: int | None = None,
+    residual: np.ndarray | None = None,
 ) -> BearingDiagnosis:
     """Call ``outer``, ``inner``, ``element`` or ``none`` from envelope evidence.
 
@@ -545,6 +553,8 @@ def diagnose_bearing(
         Detection threshold over the local median floor [dB].
     min_agreement : int, optional
         Strategies that must detect a family; default 2 (1 with ``band``).
+    residual : ndarray, shape (n,), optional
+        ``x``'s AR residual, when the caller has computed it (the default strategies need it).
 
     Returns
     -------
@@ -564,7 +574,7 @@ def diagnose_bearing(
         plan = [(f"{pre}-given", x, pre, options.band_for(fs))]
         need = 1 if min_agreement is None else int(min_agreement)
     else:
-        plan = default_strategies(x, fs, bearing, shaft_hz)
+        plan = default_strategies(x, fs, bearing, shaft_hz, residual=residual)
         need = 2 if min_agreement is None else int(min_agreement)
     if not 1 <= need <= len(plan):
         raise ParameterError(f"min_agreement must be in [1, {len(plan)}], got {need}")

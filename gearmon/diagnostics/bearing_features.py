@@ -78,7 +78,10 @@ def bearing_features(
     fs = check_positive("fs [Hz]", fs)
     shaft_hz = check_positive("shaft speed [Hz]", shaft_hz)
     x = np.asarray(x, dtype=np.float64)
-    diag = diagnose_bearing(x, fs, options=EnvelopeOptions(bearing=bearing, shaft_hz=shaft_hz))
+    residual = linear_prediction_residual(x)  # once: the diagnosis's AR strategy uses it too
+    diag = diagnose_bearing(
+        x, fs, options=EnvelopeOptions(bearing=bearing, shaft_hz=shaft_hz), residual=residual
+    )
     by_name = {s.name: s for s in diag.strategies}
     out: list[float] = []
     lo, hi = SNR_RANGE_DB
@@ -101,6 +104,6 @@ def bearing_features(
     out.extend(float(diag.agreement[f]) for f in FAULTS.values())
     out.extend(float(diag.scores[f]) for f in FAULTS.values())
     ind = time_indicators(x - x.mean())
-    res = time_indicators(linear_prediction_residual(x))
+    res = time_indicators(residual)
     out.extend([ind.kurtosis, ind.crest_factor, res.kurtosis])
     return np.asarray(out, dtype=np.float64)

@@ -403,14 +403,19 @@ class BearingFeatures(TransformerMixin, BaseEstimator):
             np.deg2rad(float(self.contact_angle_deg)),
         )
 
-    def fit(self, X, y=None):
-        """Check the parameters and the layout; ``y`` is ignored."""
-        self._bearing()
+    @staticmethod
+    def _rows(X) -> np.ndarray:
         a = np.asarray(X, dtype=np.float64)
         if a.ndim != 2 or a.shape[1] < 2:
             raise ParameterError(
                 f"BearingFeatures takes rows [shaft_hz, samples...], got {a.shape}"
             )
+        return a
+
+    def fit(self, X, y=None):
+        """Check the parameters and the layout; ``y`` is ignored."""
+        self._bearing()
+        self._rows(X)
         self.feature_names_out_ = np.asarray(BEARING_FEATURE_NAMES, dtype=object)
         return self
 
@@ -418,11 +423,7 @@ class BearingFeatures(TransformerMixin, BaseEstimator):
         """Features of each row [shape=(n_records, len(BEARING_FEATURE_NAMES))]."""
         check_is_fitted(self, "feature_names_out_")
         brg = self._bearing()
-        a = np.asarray(X, dtype=np.float64)
-        if a.ndim != 2 or a.shape[1] < 2:
-            raise ParameterError(
-                f"BearingFeatures takes rows [shaft_hz, samples...], got {a.shape}"
-            )
+        a = self._rows(X)
         return np.vstack([bearing_features(r[1:], float(self.fs), float(r[0]), brg) for r in a])
 
     def get_feature_names_out(self, input_features=None):

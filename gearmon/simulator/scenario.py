@@ -48,6 +48,7 @@ from pathlib import Path
 from typing import Any
 
 from gearmon.core.files import path_status
+from gearmon.core.kinematics import BEARING_GEOMETRY
 from gearmon.errors import ScenarioError, nearest
 from gearmon.simulator import sections
 from gearmon.simulator.bearings.bearing import Bearing, order_bearings
@@ -73,8 +74,9 @@ __all__ = [
 #: the table classes this module's imports register (kept for the reader; the registry is the
 #: source of truth, :func:`gearmon.simulator.sections.table_specs`)
 _TABLE_CLASSES = (GearPair, Crack, Bearing, ShaftCrack)
-#: the keys a bearing file must give (load_bearing): the geometry the kinematics need
-BEARING_GEOMETRY = ("elements", "element_diameter_mm", "pitch_diameter_mm")
+#: the keys a bearing file must give (load_bearing): the geometry the kinematics need, but the
+#: contact angle (0 unless stated: deep-groove ball and cylindrical roller bearings)
+REQUIRED_GEOMETRY = BEARING_GEOMETRY[:3]
 #: top-level keys that are not tables
 TOP_LEVEL_KEYS = ("base", "description", "name")
 
@@ -639,7 +641,7 @@ def load_bearing(path_or_name: str | Path) -> Bearing:
     if not isinstance(table, Mapping):
         raise ScenarioError(f"{path}: no [bearing] table")
     bearing = build_section(Bearing, table, f"[bearing] of {path}")
-    for required in BEARING_GEOMETRY:  # a bearing file states its geometry, never a default
+    for required in REQUIRED_GEOMETRY:  # a bearing file states its geometry, never a default
         if required not in table:
             raise ScenarioError(f"[bearing] of {path} is missing required key {required!r}")
     return bearing

@@ -57,6 +57,7 @@ from dataclasses import dataclass, fields
 from typing import Any
 
 from gearmon.core.kinematics import (
+    BEARING_GEOMETRY,
     WHEELS,
     BearingFrequencies,
     bearing_frequencies,
@@ -361,6 +362,10 @@ class Bearing:
     def clearance(self) -> float:
         """Radial internal clearance c [m]."""
         return self.clearance_um * UM
+
+    def geometry(self) -> dict[str, float]:
+        """The keys of :data:`gearmon.core.kinematics.BEARING_GEOMETRY` and their values."""
+        return {k: getattr(self, k) for k in BEARING_GEOMETRY}
 
     def frequencies(self) -> BearingFrequencies:
         """BPFO, BPFI, BSF, FTF per unit shaft frequency (shared core kinematics), no slip."""
