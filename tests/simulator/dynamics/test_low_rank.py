@@ -8,6 +8,7 @@ import math
 
 import numpy as np
 import pytest
+import scipy.linalg
 from numpy.testing import assert_allclose
 from scipy.integrate import solve_ivp
 
@@ -168,10 +169,13 @@ def test_assembly_engine_against_solve_ivp():
     assert err < 1e-5, err
 
 
-def test_compiled_kernel_equals_its_reference_with_every_feature():
+@pytest.mark.parametrize("modal", [False, True])
+def test_compiled_kernel_equals_its_reference_with_every_feature(modal):
     """Two terms (the helical mesh and a rank-one spur mesh with backlash), contact switches
     (k_left != k_right), split steps, mesh errors and a time-varying force: compiled and dense
-    reference agree to 1e-9 of each channel's range."""
+    reference agree to 1e-9 of each channel's range, in physical coordinates and in the
+    structure's modal ones (diagonal M, C and K: the compiled kernel's diagonal paths for the
+    uniform steps, the split steps and the re-equilibration after a jump)."""
     a = geared_assembly()
     h = 2e-6
     base_t = np.arange(2001) * h
@@ -198,8 +202,13 @@ def test_compiled_kernel_equals_its_reference_with_every_feature():
     basis = np.zeros((1, n))
     basis[0, list(a.free).index(a.dof(0, "theta_z"))] = 1.0
     rng = np.random.default_rng(5)
+    mass, k0 = a.mass(), a.stiffness()
+    if modal:
+        w2, phi = scipy.linalg.eigh(k0, mass)
+        mass, k0 = np.eye(n), np.diag(w2)
+        u, basis = phi.T @ u, basis @ phi
     p = LowRankProblem(
-        t=t, mass=a.mass(), c0=1e-6 * a.stiffness(), k0=a.stiffness(), u=u,
+        t=t, mass=mass, c0=1e-6 * k0, k0=k0, u=u,
         k_left=k_l, k_right=k_r, c_left=c_l, c_right=c_l, e=e, e_dot=ed,
         force_coef=(30.0 * (1 + np.sin(4e3 * t))).reshape(-1, 1), force_basis=basis,
         out_index=np.arange(nodes), select=np.arange(3 * n), q0=rng.normal(0, 1e-7, n),

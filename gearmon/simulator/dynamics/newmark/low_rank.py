@@ -13,7 +13,8 @@ with ``U`` the terms' 2 n_terms columns. For the uniform step, ``A0^-1``, ``W = 
 
 leaves one n x n product and a (2 n_terms) x (2 n_terms) solve per step: the structure is
 constant plus one low-rank term per mesh (or breathing crack), whatever the number of DOFs
-the assembly keeps. Split steps at contact switches factor their own ``A0`` by Cholesky. The
+the assembly keeps. Split steps at contact switches factor their own ``A0`` by Cholesky (a
+diagonal ``A0``, modal coordinates, by division). The
 backlash region of a rank-one term changes only its block of ``D`` and an offset, so the
 active-set iteration repeats only the small solve.
 
@@ -146,8 +147,11 @@ def _kernel(
                 s = 0.0
                 for jj in range(nf):
                     s += force_coef[i, jj] * force_basis[jj, r]
-                for k in range(n):
-                    s -= c0[r, k] * qd[k] + k0[r, k] * q[k]
+                if diagonal:
+                    s -= c0[r, r] * qd[r] + k0[r, r] * q[r]
+                else:
+                    for k in range(n):
+                        s -= c0[r, k] * qd[k] + k0[r, k] * q[k]
                 for m in range(nt):
                     s -= u[r, col[m, 0]] * fr[m, 0]
                     if col[m, 1] >= 0:
@@ -168,6 +172,9 @@ def _kernel(
                 for r in range(n):
                     f[r] += u[r, b0] * b_out[bk.OUT_FX] + u[r, b1] * b_out[bk.OUT_FY]
             for r in range(n):
+                if diag_a0:  # a diagonal mass
+                    qdd[r] = minv[r, r] * f[r]
+                    continue
                 s = 0.0
                 for k in range(n):
                     s += minv[r, k] * f[k]
@@ -235,6 +242,15 @@ def _kernel(
                     for c in range(rr):
                         g[a, c] = g_uni[a, c]
                 w_is_uniform = True
+        elif diag_a0:  # a split step in modal coordinates: its A0 is diagonal too
+            w_is_uniform = False
+            for r in range(n):
+                inv = 1.0 / (mass[r, r] + hc * c0[r, r] + hh * k0[r, r])
+                y_r = inv * base[r]
+                y[r] = y_r
+                for c in range(rr):
+                    w[r, c] = inv * u[r, c]
+                    uy[c] += u[r, c] * y_r
         else:
             w_is_uniform = False
             for r in range(n):
@@ -249,6 +265,7 @@ def _kernel(
                 for c in range(rr):
                     w[r, c] = sol[r, 1 + c]
                     uy[c] += u[r, c] * sol[r, 0]
+        if not uniform:  # the split step's G = U^T W
             for a in range(rr):
                 for c in range(rr):
                     s = 0.0
