@@ -10,10 +10,12 @@ lumped pair's 1 s, 20 kHz record (``simulate("healthy")``, the baseline timed in
   the element count;
 - the full (unreduced) model on 20 ms at its own rate, scaled to 1 s (the full model steps at
   the rate of its highest mode, 145 kHz, so it is timed short);
+- the two-stage gearbox with node 5's nonlinear rolling bearing (``two_stage_bearing_outer``);
+- seed 003's locomotive drive (helical, 50 slices: a step split at every slice's switch),
+  healthy and with the 50 mm breathing shaft crack (``locomotive_healthy``,
+  ``locomotive_shaft_crack_50``);
 - the assembly engine against today's linear kernel on the lumped pair's own problem (the
   ``LowRankProblem`` form of the same record), kernel only.
-
-The nonlinear rolling bearing is not yet an assembly element, so its cost is not reported.
 """
 
 from __future__ import annotations
@@ -32,6 +34,12 @@ def _best(fun, repeats: int) -> float:
         fun()
         out.append(time.process_time() - t0)
     return min(out)
+
+
+def _size(rec) -> tuple[int, float, int]:
+    """(DOFs integrated, internal rate [Hz], steps) of a drivetrain record."""
+    p = rec.plan.problem
+    return p.mass.shape[0], rec.plan.fs_internal, p.t.size
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -55,20 +63,26 @@ def main(argv: list[str] | None = None) -> int:
         rec = simulate_drivetrain(box, duration_s=1.0, **kw)
         cost = _best(lambda b=box: simulate_drivetrain(b, duration_s=1.0, **kw), repeats)
         n_el = 29 * refine
-        rows.append((f"two-stage, {n_el} elements, reduced", rec, cost, 1.0))
+        rows.append((f"two-stage, {n_el} elements, reduced", *_size(rec), cost, 1.0))
     box = two_stage_gearbox()
     full = simulate_drivetrain(box, duration_s=0.02, reduce=False, settling_time_s=0.0, **kw)
     cost = _best(
         lambda: simulate_drivetrain(box, duration_s=0.02, reduce=False, settling_time_s=0.0, **kw),
         1,
     )
-    rows.append(("two-stage, 29 elements, full (20 ms, x 50)", full, cost * 50, 0.02))
+    rows.append(("two-stage, 29 elements, full (20 ms, x 50)", *_size(full), cost * 50, 0.02))
+    for name in ("two_stage_bearing_outer", "locomotive_healthy", "locomotive_shaft_crack_50"):
+        scenario = load_scenario(name)
+        meta = simulate(scenario).metadata
+        cost = _best(lambda s=scenario: simulate(s), 1 if quick else 2)
+        rate = meta["internal_rate_hz"]
+        steps = round(rate * (1.0 + meta["settling_time_s"]))  # uniform steps, no switches
+        rows.append((name, meta["drivetrain"]["dofs_integrated"], rate, steps, cost, 1.0))
     print(f"{'model':44s} {'DOFs':>5s} {'rate kHz':>9s} {'steps':>9s} {'CPU s/1 s':>10s} "
           f"{'x lumped':>9s}")  # fmt: skip
-    for name, rec, cost, dur in rows:
-        p = rec.plan.problem
-        print(f"{name:44s} {p.mass.shape[0]:5d} {rec.plan.fs_internal / 1e3:9.0f} "
-              f"{round(p.t.size / dur):9d} {cost:10.2f} {cost / base:9.1f}")  # fmt: skip
+    for name, dofs, rate, steps, cost, dur in rows:
+        print(f"{name:44s} {dofs:5d} {rate / 1e3:9.0f} {round(steps / dur):9d} {cost:10.2f} "
+              f"{cost / base:9.1f}")  # fmt: skip
 
     # the engine on the lumped pair's own problem, kernels only
     p = plan_run(healthy).problem

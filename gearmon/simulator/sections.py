@@ -823,9 +823,11 @@ class BearingRig:
 
 
 #: the tables a ``[drivetrain]`` scenario may have (its cracks are on the first stage)
-DRIVETRAIN_TABLES = ("drivetrain", "operation", "sensor", "crack", "stiffness", "bearing")
+DRIVETRAIN_TABLES = (
+    "drivetrain", "operation", "sensor", "crack", "stiffness", "bearing", "shaft_crack",
+)  # fmt: skip
 #: the library's finite-element machines (:mod:`gearmon.simulator.drivetrain`)
-DRIVETRAIN_MACHINES = ("two_stage",)
+DRIVETRAIN_MACHINES = ("two_stage", "locomotive")
 
 
 @register("drivetrain")
@@ -834,14 +836,19 @@ class DrivetrainTable:
     """``[drivetrain]``: a finite-element drivetrain of the library instead of a gear pair.
 
     The machine is built by :mod:`gearmon.simulator.drivetrain` (``two_stage``: seed 002's
-    two-stage gearbox, :func:`gearmon.simulator.drivetrain.two_stage.two_stage_gearbox`),
-    reduced by Craig-Bampton and integrated by the assembly engine at a constant input speed
-    (``[operation] input_speed_rpm``, one value) and output torque (``load_torque_nm``). Its
-    ``[[crack]]`` tables crack the first stage (``gear = "pinion"``: the input shaft's pinion);
-    ``[stiffness]`` sets both stages' TVMS; one ``[bearing]`` (``gear = "pinion"``) makes the
-    input shaft's bearing at the sensor (seed 002's node 5) the nonlinear rolling bearing, with
-    its defect, the others staying linear. No ``[gear_pair]``, ``[load]`` or ``[dynamics]``: the
-    machine defines them.
+    two-stage gearbox, :func:`gearmon.simulator.drivetrain.two_stage.two_stage_gearbox`;
+    ``locomotive``: seed 003's helical drive,
+    :func:`gearmon.simulator.drivetrain.locomotive.locomotive_drive`), reduced by Craig-Bampton
+    and integrated by the assembly engine at a constant input speed (``[operation]
+    input_speed_rpm``, one value) and output torque (``load_torque_nm``: the second stage's gear
+    or the locomotive's axle). Its ``[[crack]]`` tables crack the first pair (``gear =
+    "pinion"``: the input shaft's pinion); ``[stiffness]`` sets the TVMS; one ``[bearing]``
+    (``gear = "pinion"``) makes the input shaft's bearing at the sensor (seed 002's node 5, the
+    locomotive's motor-side pinion bearing) the nonlinear rolling bearing, with its defect, the
+    others staying linear; a ``[shaft_crack]`` is a breathing crack in the input shaft between
+    its bearings (its shaft keys state the machine's: 16.7 mm over 160 mm with the pinion at 40
+    mm for ``two_stage``, 120 mm over 400 mm with the pinion at 200 mm for ``locomotive``). No
+    ``[gear_pair]``, ``[load]`` or ``[dynamics]``: the machine defines them.
 
     Parameters
     ----------
@@ -857,7 +864,8 @@ class DrivetrainTable:
 
     machine: str = key(
         unit="", kind="str", choices=DRIVETRAIN_MACHINES,
-        doc="the library machine (two_stage: seed 002's two-stage gearbox)",
+        doc="the library machine (two_stage: seed 002's two-stage gearbox; locomotive: seed "
+        "003's helical drive)",
     )  # fmt: skip
     refine: int = key(
         1, unit="", kind="int", low=1, high=8,

@@ -38,6 +38,8 @@ RIG_BASE = scenario_from_dict(
 ).to_dict()
 #: a finite-element drivetrain, the third kind (every table it takes, with a crack)
 DRIVETRAIN_BASE = load_scenario("two_stage_crack_30").to_dict()
+#: the helical machine with its shaft crack
+LOCOMOTIVE_BASE = load_scenario("locomotive_shaft_crack_50").to_dict()
 
 
 def _keys(name: str) -> list[str]:
@@ -52,7 +54,7 @@ def _keys(name: str) -> list[str]:
 @st.composite
 def tables(draw) -> dict:
     """A valid scenario with some keys changed, some tables dropped or doubled, junk added."""
-    base = draw(st.sampled_from([BASE, RIG_BASE, DRIVETRAIN_BASE]))
+    base = draw(st.sampled_from([BASE, RIG_BASE, DRIVETRAIN_BASE, LOCOMOTIVE_BASE]))
     out = {k: (dict(v) if isinstance(v, dict) else [dict(x) for x in v] if isinstance(v, list) else v)
            for k, v in base.items()}  # fmt: skip
     names = [s.name for s in sections.table_specs()]

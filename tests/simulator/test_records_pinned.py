@@ -9,9 +9,10 @@ perturbation (one ulp of a different BLAS summation order) to about 1e-12, so a 
 upgrade would make a tighter pin flaky, while any change of the model moves these values by far
 more than 1e-9.
 
-The ``[drivetrain]`` scenarios (seed 002's two-stage gearbox, added after e29c5e9) are pinned the
-same way by ``records_drivetrain.json``, written when the table was added (by simulating each
-``two_stage_*`` scenario and keeping the same summary).
+The ``[drivetrain]`` scenarios (seed 002's two-stage gearbox and seed 003's locomotive drive,
+added after e29c5e9) are pinned the same way by ``records_drivetrain.json``, written when each
+machine was added (by simulating each ``two_stage_*`` and ``locomotive_*`` scenario and keeping
+the same summary).
 """
 
 from __future__ import annotations

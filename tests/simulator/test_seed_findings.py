@@ -65,11 +65,14 @@ def test_every_library_scenario_loads_and_simulates(name):
     for ch in rec.channels.values():
         assert np.all(np.isfinite(ch))
     md = rec.metadata
-    if sc.kind == "drivetrain":  # seed 002's gearbox: its own rules (test_drivetrain_scenario)
+    if sc.kind == "drivetrain":  # seed 002's and 003's machines (test_drivetrain_scenario)
         bearing = any(b.defect is not None for b in sc.bearings)
+        shaft = sc.section("shaft_crack") is not None
         expected = ("compound" if sc.cracks else "bearing") if bearing else None
-        assert md["condition"] == (expected or ("crack" if sc.cracks else "healthy"))
-        assert md["load_kind"] == "constant" and md["input_speed_rpm"] == [1500.0, 1500.0]
+        fault = "crack" if sc.cracks else "shaft_crack" if shaft else "healthy"
+        assert md["condition"] == (expected or fault)
+        speed = 2096.0 if sc.section("drivetrain").machine == "locomotive" else 1500.0
+        assert md["load_kind"] == "constant" and md["input_speed_rpm"] == [speed, speed]
         return
     shaft = sc.section("shaft_crack")
     if any(b.defect is not None for b in sc.bearings):

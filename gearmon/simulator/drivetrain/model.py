@@ -13,8 +13,9 @@ supports' and the coupling's dashpots; the gyroscopic matrix at Omega joins C.
 
 Reduction (``reduce=True`` in :meth:`~gearmon.simulator.drivetrain.model.Drivetrain.plan`): Craig-Bampton with the boundary at
 every DOF a mesh, support, sensor, the coupling or the load acts on, the interior modes kept
-up to ``cutoff_hz`` (default twice max(3 x the highest mesh frequency, fs / 2), see
-:meth:`~gearmon.simulator.drivetrain.model.Drivetrain.default_cutoff`) and the step rate taken from the highest mode of the reduced
+up to ``cutoff_hz`` (default a measured factor, 2 or 3, times max(3 x the highest mesh
+frequency, fs / 2), see :meth:`~gearmon.simulator.drivetrain.model.Drivetrain.default_cutoff`)
+and the step rate taken from the highest mode of the reduced
 model at mean mesh stiffness (17 steps per period, as the lumped model's
 ``steps_per_mode_period``). The step grid is uniform except that
 every contact switch of every mesh splits its step, so the mesh stiffness jumps at nodes, as
@@ -38,17 +39,28 @@ from typing import Any
 import numpy as np
 import scipy.linalg
 
-from gearmon.errors import ParameterError, SimulationError
+from gearmon.errors import ParameterError, ScenarioError, SimulationError
 from gearmon.simulator.bearings.arrays import kernel_arrays
+from gearmon.simulator.cracks.shaft import ShaftCrack, crack_compliance
 from gearmon.simulator.dynamics.newmark.problem import BearingCoupling, LowRankProblem
 from gearmon.simulator.elements.assembly import Assembly, natural_frequencies
+from gearmon.simulator.elements.crack import BreathingCrack
 from gearmon.simulator.elements.mesh import GearMesh
 from gearmon.simulator.elements.reduction import craig_bampton
-from gearmon.simulator.geometry import GearPair
+from gearmon.simulator.elements.shaft import DOFS, RigidDisc, ShaftElement
+from gearmon.simulator.geometry import GearPair, HelicalPair
 from gearmon.simulator.sections import QUANTITIES
 from gearmon.simulator.stiffness.table import PiecewiseTVMS
 
-__all__ = ["Drivetrain", "MeshSpec", "StepPlan"]
+__all__ = [
+    "HOUSING",
+    "CrackableShaft",
+    "Drivetrain",
+    "MeshSpec",
+    "ShaftCrackSpec",
+    "StepPlan",
+    "add_housing",
+]
 
 #: steps per period of the highest mode kept (the lumped model's steps_per_mode_period default)
 STEPS_PER_MODE_PERIOD = 17
@@ -74,20 +86,176 @@ class MeshSpec:
         Pinion speed over the input speed (magnitude) [-].
     phase : float
         Pinion angle at t = 0 [rad].
+    moments : (PiecewiseTVMS, PiecewiseTVMS), optional
+        A helical mesh's slice moments about the entry face, ``sum k_i z_i`` [N] and
+        ``sum k_i z_i^2`` [N m], on the breaks of ``tvms``
+        (:class:`~gearmon.simulator.stiffness.helical.HelicalTVMS`); ``None`` for a spur mesh
+        (its load acts at the mesh plane).
     """
 
     name: str
     pinion_node: int
     gear_node: int
-    pair: GearPair
+    pair: GearPair | HelicalPair
     element: GearMesh
     tvms: PiecewiseTVMS
     speed_ratio: float
     phase: float = 0.0
+    moments: tuple[PiecewiseTVMS, PiecewiseTVMS] | None = None
 
     def mesh_frequency(self, speed: float) -> float:
         """Mesh frequency [Hz] at input speed ``speed`` [rad/s]."""
         return self.pair.teeth[0] * self.speed_ratio * speed / (2.0 * math.pi)
+
+    def normal_moments(
+        self, theta: np.ndarray, seg: np.ndarray | None = None
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(S0, S1, S2)`` along the tooth normal about the mesh plane [N/m, N, N m] at pinion
+        angles ``theta`` [rad] within the segments ``seg`` (the element's term,
+        :meth:`~gearmon.simulator.elements.mesh.GearMesh.stiffness_matrix`): the transverse
+        sums over ``cos^2(beta_b)``, the entry-face moments moved to zeta = hand (z - b / 2)."""
+        proj = 1.0 / math.cos(self.element.base_helix_angle) ** 2
+        k0 = self.tvms.evaluate(theta, seg)
+        if self.moments is None:
+            zero = np.zeros_like(k0)
+            return proj * k0, zero, zero
+        m1 = self.moments[0].evaluate(theta, seg)
+        m2 = self.moments[1].evaluate(theta, seg)
+        half = 0.5 * self.element.face_width
+        s1 = self.element.hand * (m1 - half * k0)
+        s2 = m2 - 2.0 * half * m1 + half * half * k0
+        return proj * k0, proj * s1, proj * s2
+
+    def mean_moments(self) -> tuple[float, float, float]:
+        """Angle means of :meth:`normal_moments` (they are linear in the tables)."""
+        proj = 1.0 / math.cos(self.element.base_helix_angle) ** 2
+        k0 = self.tvms.mean()
+        if self.moments is None:
+            return proj * k0, 0.0, 0.0
+        m1, m2 = (t.mean() for t in self.moments)
+        half = 0.5 * self.element.face_width
+        s1 = self.element.hand * (m1 - half * k0)
+        return proj * k0, proj * s1, proj * (m2 - 2.0 * half * m1 + half * half * k0)
+
+
+@dataclass(frozen=True)
+class ShaftCrackSpec:
+    """A breathing crack in one shaft element of a drivetrain.
+
+    Attributes
+    ----------
+    node_1, node_2 : int
+        The element's nodes.
+    crack : BreathingCrack
+        The element, the crack's place in it and its compliances.
+    spin : float
+        The shaft's speed over the input speed, signed (-1: turns about -z) [-].
+    phase : float
+        The shaft's angle at t = 0 [rad] (the crack angle phi then is ``spin Omega t + phase``
+        plus ``angle0``).
+    angle0 : float
+        Crack angle at the shaft's zero angle, from the closed position [rad].
+    closed_direction : float
+        Direction of the crack normal when closed, from x [rad]: the side of the shaft the mesh
+        force on its gear pushes away from (the compressed side of the static bending).
+    depth, diameter : float
+        Crack depth and shaft diameter [m] (reported).
+    """
+
+    node_1: int
+    node_2: int
+    crack: BreathingCrack
+    spin: float
+    phase: float
+    angle0: float
+    closed_direction: float
+    depth: float
+    diameter: float
+
+    def increment(self, speed: float, t: np.ndarray) -> np.ndarray:
+        """The term's (xx, xy, yy) [N/m ...] at times ``t`` [s], input speed ``speed`` [rad/s]."""
+        phi = self.spin * speed * np.asarray(t, dtype=float) + self.phase + self.angle0
+        return self.crack.increment(phi, self.closed_direction)
+
+    def mean_increment(self) -> np.ndarray:
+        """(xx, xy, yy) averaged over a revolution (720 points, exact for these trigonometric
+        polynomials)."""
+        phi = np.arange(720) * (2.0 * math.pi / 720)
+        return self.crack.increment(phi, self.closed_direction).mean(axis=0)
+
+
+@dataclass(frozen=True)
+class CrackableShaft:
+    """The shaft of a machine a ``[shaft_crack]`` cracks: its elements between two bearings.
+
+    Attributes
+    ----------
+    name : str
+        What it is, for messages (``"the locomotive's pinion shaft"``).
+    nodes : tuple of int
+        Its nodes in order along z; element k joins ``nodes[k]`` and ``nodes[k + 1]``.
+    z : tuple of float
+        The nodes' axial positions [m].
+    elements : tuple of ShaftElement
+        The elements.
+    first_bearing_z, span, gear_z : float
+        Axial position of its first bearing, the bearing span and its gear's position [m].
+    spin, phase, closed_direction : float
+        As :class:`ShaftCrackSpec`.
+    """
+
+    name: str
+    nodes: tuple[int, ...]
+    z: tuple[float, ...]
+    elements: tuple[ShaftElement, ...]
+    first_bearing_z: float
+    span: float
+    gear_z: float
+    spin: float
+    phase: float
+    closed_direction: float
+
+    def crack(self, section: ShaftCrack) -> ShaftCrackSpec:
+        """The breathing crack ``section`` (a ``[shaft_crack]`` table) describes in this shaft.
+
+        The table's shaft keys must be this shaft's (``shaft_diameter_mm``, ``span_mm``,
+        ``gear_position_mm`` when given): the machine fixes them, the table states them, and a
+        mismatch is an error that names both. ``crack_position_mm`` (from the first bearing,
+        default the gear's) places the crack in the element that holds it; its compliances are
+        :func:`~gearmon.simulator.cracks.shaft.crack_compliance` of the element's section and
+        material at depth ``depth_ratio D``.
+        """
+        el0 = self.elements[0]
+        want = {
+            "shaft_diameter_mm": (section.shaft_diameter_mm, el0.outer_diameter * 1e3),
+            "span_mm": (section.span_mm, self.span * 1e3),
+        }
+        gear_mm = (self.gear_z - self.first_bearing_z) * 1e3
+        if section.gear_position_mm is not None:
+            want["gear_position_mm"] = (section.gear_position_mm, gear_mm)
+        for k, (got, own) in want.items():
+            if abs(got - own) > 1e-6 * max(abs(own), 1.0):
+                raise ScenarioError(
+                    f"shaft_crack {k} must be {own:g} ({self.name}'s), got {got:g}: the "
+                    "[drivetrain] machine fixes its shafts"
+                )
+        pos_mm = section.crack_position_mm if section.crack_position_mm is not None else gear_mm
+        zc = self.first_bearing_z + pos_mm * 1e-3
+        zs = np.asarray(self.z)
+        k = int(np.clip(np.searchsorted(zs, zc, side="right") - 1, 0, len(self.elements) - 1))
+        el = self.elements[k]
+        depth = section.depth_ratio * el.outer_diameter
+        c_xi, c_eta = crack_compliance(
+            el.outer_diameter, depth, el.youngs_modulus, el.poisson_ratio
+        )
+        crack = BreathingCrack(
+            el, min(max(zc - zs[k], 0.0), el.length), c_xi, c_eta, section.breathing
+        )
+        return ShaftCrackSpec(
+            node_1=self.nodes[k], node_2=self.nodes[k + 1], crack=crack, spin=self.spin,
+            phase=self.phase, angle0=math.radians(section.crack_angle_deg),
+            closed_direction=self.closed_direction, depth=depth, diameter=el.outer_diameter,
+        )  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -152,6 +320,11 @@ class Drivetrain:
         race turns with the input); the assembly has no linear spring there.
     bearing_linear_stiffness : float
         The bearing's linear stand-in [N/m] for the static state and the mode estimates.
+    shaft_cracks : tuple of ShaftCrackSpec
+        Breathing shaft cracks (each a rank-2 term of the step problem).
+    cutoff_factor : float
+        The reduction's default cut-off over max(3 x the highest mesh frequency, fs / 2)
+        (:meth:`default_cutoff`), measured per machine.
     """
 
     assembly: Assembly
@@ -165,6 +338,8 @@ class Drivetrain:
     mesh_damping_ratio: float = 0.07
     bearing: tuple[int, int, Any] | None = None
     bearing_linear_stiffness: float = 1e8
+    shaft_cracks: tuple[ShaftCrackSpec, ...] = ()
+    cutoff_factor: float = 2.0
 
     # ---------------------------------------------------------------- matrices
     def _free_index(self, node: int, dof: str) -> int:
@@ -189,16 +364,29 @@ class Drivetrain:
         """Sum of the meshes' mean stiffness matrices on the free DOFs (``columns``: the
         :meth:`mesh_columns`, when already at hand)."""
         u = self.mesh_columns() if columns is None else columns
-        out = np.zeros((u.shape[0], u.shape[0]))
-        for j, m in enumerate(self.meshes):
-            k_n = m.tvms.mean() / math.cos(m.element.base_helix_angle) ** 2
-            out += k_n * np.outer(u[:, 2 * j], u[:, 2 * j])
-        return out
+        return _rank_two_sum(u, [m.mean_moments() for m in self.meshes])
+
+    def crack_columns(self) -> np.ndarray:
+        """``[a_x, a_y]`` of every shaft crack on the free DOFs [shape (n_free, 2 n_cracks)]."""
+        a = self.assembly
+        cols = []
+        for c in self.shaft_cracks:
+            full = np.zeros((a.n_nodes * 5, 2))
+            idx = [a.dof(n, d) for n in (c.node_1, c.node_2) for d in DOFS]
+            full[idx] = c.crack.columns()
+            cols.append(full[a.free])
+        return np.column_stack(cols) if cols else np.zeros((a.free.size, 0))
+
+    def mean_crack_stiffness(self, columns: np.ndarray | None = None) -> np.ndarray:
+        """Sum of the shaft cracks' increments averaged over a revolution, on the free DOFs."""
+        u = self.crack_columns() if columns is None else columns
+        return _rank_two_sum(u, [c.mean_increment() for c in self.shaft_cracks])
 
     def modes(self, count: int | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Undamped modes [Hz] at mean mesh stiffness (full model)."""
         m, k, _ = self.structure()
-        return natural_frequencies(m, k + self.mean_mesh_stiffness(), count)
+        k_mean = k + self.mean_mesh_stiffness() + self.mean_crack_stiffness()
+        return natural_frequencies(m, k_mean, count)
 
     def boundary(self) -> np.ndarray:
         """Free-DOF indices kept physical by the reduction: every DOF of a gear node, the
@@ -209,6 +397,11 @@ class Drivetrain:
                 for d in ("u_x", "u_y", "theta_x", "theta_y", "theta_z"):
                     if self.assembly.dof(node, d) not in self.assembly.fixed:
                         keep.add(self._free_index(node, d))
+        for c in self.shaft_cracks:
+            for node in (c.node_1, c.node_2):
+                for d in ("u_x", "u_y", "theta_x", "theta_y"):
+                    if self.assembly.dof(node, d) not in self.assembly.fixed:
+                        keep.add(self._free_index(node, d))
         for node, d in [*self.support_dofs, *self.sensors.values()]:
             keep.add(self._free_index(node, d))
         keep.add(self._free_index(self.input_node, "theta_z"))
@@ -216,14 +409,17 @@ class Drivetrain:
         return np.array(sorted(keep), dtype=int)
 
     def default_cutoff(self, speed: float, fs: float) -> float:
-        """2 max(3 x the highest mesh frequency, fs / 2) [Hz].
+        """``cutoff_factor`` max(3 x the highest mesh frequency, fs / 2) [Hz].
 
-        The factor 2 above the issue's floor is measured on the two-stage gearbox (0.1 s at
-        1500 rpm, 100 N m, against the full model at its own rate): at max(3 f_m, fs / 2) =
-        10 kHz the housing RMS is 6.1 % high, at 20 kHz within 0.4 % (DTE 0.4 %), at 40 kHz
-        within 0.05 %.
+        The factor above the issue's floor is measured per machine against the full model
+        (0.1 s records, housing RMS). The two-stage gearbox (1500 rpm, 100 N m, the full model
+        at its own rate), factor 2: at max(3 f_m, fs / 2) = 10 kHz the housing RMS is 6.1 %
+        high, at 20 kHz within 0.4 % (DTE 0.4 %), at 40 kHz within 0.05 %. The locomotive
+        (2096 rpm, 18.5 kN m, both at 1.8 MHz), factor 3: at 20 kHz the housing y RMS is 2.0 %
+        high (x 1.0 %), at 30 kHz within 0.08 % (x 0.02 %).
         """
-        return 2.0 * max(3.0 * max(m.mesh_frequency(speed) for m in self.meshes), fs / 2.0)
+        f_m = max(m.mesh_frequency(speed) for m in self.meshes)
+        return self.cutoff_factor * max(3.0 * f_m, fs / 2.0)
 
     # ---------------------------------------------------------------- the step problem
     def plan(
@@ -330,7 +526,10 @@ class Drivetrain:
         if gyro is not None:
             c0 = c0 + gyro
         u_mesh = tmat.T @ u_full
+        crack_full = self.crack_columns()
+        u_crack = tmat.T @ crack_full
         k_mean = k0 + tmat.T @ self.mean_mesh_stiffness(u_full) @ tmat
+        k_mean = k_mean + tmat.T @ self.mean_crack_stiffness(crack_full) @ tmat
         u_brg = None
         if self.bearing is not None:
             journal, housing, _ = self.bearing
@@ -352,7 +551,7 @@ class Drivetrain:
         n_out = round(duration_s * fs)
         k_start = math.ceil(settling_time_s * fs_int) + margin
         n_uni = k_start + (n_out - 1) * factor + margin + 1
-        n_terms = len(self.meshes) + int(dash_c.size)
+        n_terms = len(self.meshes) + len(self.shaft_cracks) + int(dash_c.size)
         n_rec = len(self.sensors) if outputs is None else len(outputs)
         # the grid's arrays (t, 4 triples and 2 offsets per term, force, rows), the outputs
         # and the decimation's spectra, for about 1.1 x the uniform nodes (the switches)
@@ -389,16 +588,19 @@ class Drivetrain:
         t = np.unique(np.concatenate([t_uni, *switches]))
         nodes = t.size
         n_mesh = len(self.meshes)
-        nt = n_mesh + dash_c.size
+        n_fixed = n_mesh + len(self.shaft_cracks)  # meshes, then cracks, then the dashpots
+        nt = n_fixed + dash_c.size
         u = np.column_stack(
-            [u_mesh] + [np.column_stack([d, np.zeros_like(d)]) for d in dash_cols.T]
+            [u_mesh, u_crack] + [np.column_stack([d, np.zeros_like(d)]) for d in dash_cols.T]
         )
         k_l = np.zeros((nodes, nt, 3))
         k_r = np.zeros((nodes, nt, 3))
         c_l = np.zeros((nodes, nt, 3))
         c_r = np.zeros((nodes, nt, 3))
-        c_l[:, n_mesh:, 0] = dash_c
-        c_r[:, n_mesh:, 0] = dash_c
+        c_l[:, n_fixed:, 0] = dash_c
+        c_r[:, n_fixed:, 0] = dash_c
+        for j, crack in enumerate(self.shaft_cracks):  # smooth in time: no switches
+            k_l[:, n_mesh + j] = k_r[:, n_mesh + j] = crack.increment(speed, t)
         minv_u = np.linalg.solve(mass, u)
         for j, mesh in enumerate(self.meshes):
             w = mesh.speed_ratio * speed
@@ -410,13 +612,15 @@ class Drivetrain:
             at = np.searchsorted(t, switches[j])
             right[at] = segments[j]
             left[at] = segments[j] - 1
-            proj = 1.0 / math.cos(mesh.element.base_helix_angle) ** 2
-            kl = proj * mesh.tvms.evaluate(theta, left)
-            kr = proj * mesh.tvms.evaluate(theta, right)
             m_e = 1.0 / float(u[:, 2 * j] @ minv_u[:, 2 * j])
-            k_l[:, j, 0], k_r[:, j, 0] = kl, kr
-            c_l[:, j, 0] = 2.0 * self.mesh_damping_ratio * np.sqrt(kl * m_e)
-            c_r[:, j, 0] = 2.0 * self.mesh_damping_ratio * np.sqrt(kr * m_e)
+            for seg, kk, cc in ((left, k_l, c_l), (right, k_r, c_r)):
+                s0, s1, s2 = mesh.normal_moments(theta, seg)
+                kk[:, j] = np.column_stack([s0, s1, s2])
+                # the mesh damping along the line of contact through the load centre
+                # v0 + lam w, lam = S1 / S0 (the mesh plane for a spur mesh)
+                c = 2.0 * self.mesh_damping_ratio * np.sqrt(s0 * m_e)
+                lam = s1 / s0
+                cc[:, j] = np.column_stack([c, c * lam, c * lam * lam])
 
         # the load on the output shaft, against its spin; the static state at mean stiffness
         basis = np.zeros((1, n_free))
@@ -485,6 +689,40 @@ class Drivetrain:
             natural_frequencies=fn,
             bearing=brg_info,
         )
+
+
+def _rank_two_sum(u: np.ndarray, matrices: list) -> np.ndarray:
+    """``sum_j [u_2j, u_2j+1] [[a, b], [b, c]]_j [u_2j, u_2j+1]^T`` of the terms' (a, b, c)."""
+    out = np.zeros((u.shape[0], u.shape[0]))
+    for j, (a, b, c) in enumerate(matrices):
+        x, y = u[:, 2 * j], u[:, 2 * j + 1]
+        out += a * np.outer(x, x) + b * (np.outer(x, y) + np.outer(y, x)) + c * np.outer(y, y)
+    return out
+
+
+#: the housing patch that carries a machine's accelerometer, when no [bearing] sets it: a 1 kg
+#: mass on a 5 kHz, 5 %-damped mode (gearmon's [bearing] housing defaults)
+HOUSING = {"mass": 1.0, "frequency": 5000.0, "damping_ratio": 0.05}
+
+
+def add_housing(assembly: Assembly, node: int, bearing: Any = None) -> None:
+    """The housing patch at ``node`` (x and y only, on its own mode to ground): the
+    :data:`HOUSING` values, or a rolling ``bearing``'s housing keys (mass, frequency, damping
+    ratio) when the patch carries one.
+
+    References
+    ----------
+    The ``[bearing]`` table's housing keys
+    (:class:`~gearmon.simulator.bearings.bearing.Bearing`).
+    """
+    mass, freq, zeta = HOUSING["mass"], HOUSING["frequency"], HOUSING["damping_ratio"]
+    if bearing is not None:
+        mass, freq = bearing.housing_mass_kg, bearing.housing_frequency_hz
+        zeta = bearing.housing_damping_ratio
+    assembly.add_disc(node, RigidDisc(mass, 0.0, 0.0))
+    assembly.fix(node, ["theta_x", "theta_y", "theta_z"])
+    k = mass * (2.0 * math.pi * freq) ** 2
+    assembly.add_support(node, ["u_x", "u_y"], k, 2.0 * zeta * math.sqrt(k * mass))
 
 
 def rayleigh_coefficients(zeta: float, f_low: float, f_high: float) -> tuple[float, float]:

@@ -43,7 +43,13 @@ from collections.abc import Sequence
 from typing import Any
 
 from gearmon.errors import ParameterError
-from gearmon.simulator.drivetrain.model import Drivetrain, MeshSpec, rayleigh_coefficients
+from gearmon.simulator.drivetrain.model import (
+    CrackableShaft,
+    Drivetrain,
+    MeshSpec,
+    add_housing,
+    rayleigh_coefficients,
+)
 from gearmon.simulator.dynamics.model import input_shaft_stiffness
 from gearmon.simulator.elements.assembly import Assembly
 from gearmon.simulator.elements.mesh import GearMesh
@@ -67,7 +73,6 @@ TWO_STAGE_NODES = {
 }
 ELEMENT_LENGTH = 0.02  # [m]
 SUPPORT_STIFFNESS = 1e8  # [N/m]
-HOUSING = {"mass": 1.0, "frequency": 5000.0, "damping_ratio": 0.05}
 
 
 def stage_1_pair() -> GearPair:
@@ -97,6 +102,7 @@ def two_stage_gearbox(
     refine: int = 1,
     initial_angle: float = 0.0,
     bearing: Any = None,
+    shaft_crack: Any = None,
 ) -> Drivetrain:
     """Seed 002's two-stage gearbox (see the module docstring for every choice).
 
@@ -119,6 +125,9 @@ def two_stage_gearbox(
     bearing : Bearing, optional
         The nonlinear rolling bearing at node 5 (seed 002's faulty bearing, on the cracked
         gear's side), in place of the linear one; its housing keys set the housing mode.
+    shaft_crack : ShaftCrack, optional
+        A breathing crack in the input shaft between its bearings (nodes 5 and 13: D 16.7 mm,
+        span 160 mm, the stage-1 pinion at 40 mm).
 
     Returns
     -------
@@ -166,15 +175,7 @@ def two_stage_gearbox(
     a.add_disc(node(nodes["stage_2_pinion"]), _gear_disc(p2, 0), spin=spin["intermediate"])
     a.add_disc(node(nodes["stage_2_gear"]), _gear_disc(p2, 1), spin=spin["output"])
     housing = start
-    h_mass, h_freq, h_zeta = HOUSING["mass"], HOUSING["frequency"], HOUSING["damping_ratio"]
-    if bearing is not None:
-        h_mass, h_freq = bearing.housing_mass_kg, bearing.housing_frequency_hz
-        h_zeta = bearing.housing_damping_ratio
-    a.add_disc(housing, RigidDisc(h_mass, 0.0, 0.0))
-    a.fix(housing, ["theta_x", "theta_y", "theta_z"])
-    k_h = h_mass * (2.0 * math.pi * h_freq) ** 2
-    c_h = 2.0 * h_zeta * math.sqrt(k_h * h_mass)
-    a.add_support(housing, ["u_x", "u_y"], k_h, c_h)
+    add_housing(a, housing, bearing)
     supports = []
     for b in nodes["bearings"]:
         if b == 5 and bearing is not None:
@@ -204,6 +205,24 @@ def two_stage_gearbox(
         )
         phase = initial_angle * ratio
         meshes.append(MeshSpec(name, node(pin), node(gear), pair, element, tvms, ratio, phase))
+    cracked = ()
+    if shaft_crack is not None:
+        first, last = nodes["input_shaft"]
+        el = ShaftElement(ELEMENT_LENGTH / r, p1.bore_diameter_mm[0] * 1e-3)
+        count = (last - first) * r
+        shaft = CrackableShaft(
+            name="the two-stage gearbox's input shaft",
+            nodes=tuple(range(node(first), node(last) + 1)),
+            z=tuple(k * ELEMENT_LENGTH / r for k in range(count + 1)),
+            elements=(el,) * count,
+            first_bearing_z=(5 - first) * ELEMENT_LENGTH,
+            span=(13 - 5) * ELEMENT_LENGTH,
+            gear_z=(nodes["stage_1_pinion"] - first) * ELEMENT_LENGTH,
+            spin=spin["input"],
+            phase=initial_angle,
+            closed_direction=math.radians(meshes[0].element.line_of_action_deg),
+        )
+        cracked = (shaft.crack(shaft_crack),)
     return Drivetrain(
         assembly=a,
         meshes=tuple(meshes),
@@ -216,4 +235,5 @@ def two_stage_gearbox(
         mesh_damping_ratio=0.07,
         bearing=None if bearing is None else (node(5), housing, bearing),
         bearing_linear_stiffness=SUPPORT_STIFFNESS,
+        shaft_cracks=cracked,
     )

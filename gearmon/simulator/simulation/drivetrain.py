@@ -22,6 +22,7 @@ import numpy as np
 
 from gearmon.errors import ScenarioError, SimulationError
 from gearmon.simulator.cracks.tooth import check_crack_teeth
+from gearmon.simulator.drivetrain.locomotive import locomotive_drive, locomotive_pair
 from gearmon.simulator.drivetrain.model import Drivetrain, StepPlan
 from gearmon.simulator.drivetrain.two_stage import stage_1_pair, two_stage_gearbox
 from gearmon.simulator.dynamics.newmark import integrate
@@ -33,7 +34,10 @@ from gearmon.simulator.simulation.labels import drivetrain_metadata
 from gearmon.simulator.simulation.record import CHANNEL_UNITS, UNITS, Record
 
 #: the library's machines by their ``[drivetrain] machine`` name: (builder, first-stage pair)
-MACHINES = {"two_stage": (two_stage_gearbox, stage_1_pair)}
+MACHINES = {
+    "two_stage": (two_stage_gearbox, stage_1_pair),
+    "locomotive": (locomotive_drive, locomotive_pair),
+}
 
 __all__ = ["DrivetrainRecord", "simulate_drivetrain", "simulate_drivetrain_scenario"]
 
@@ -181,6 +185,7 @@ def simulate_drivetrain_scenario(
         refine=dt.refine,
         initial_angle=math.radians(op.initial_pinion_angle_deg),
         bearing=scenario.bearings[0] if scenario.bearings else None,
+        shaft_crack=scenario.section("shaft_crack"),
     )
     location = sensor.location or "housing_y"
     wanted = [f"{location}_{sensor.quantity}"]

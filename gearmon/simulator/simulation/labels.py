@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING, Any
 from gearmon import __version__
 from gearmon.simulator.cracks.tooth import resolve_crack
 from gearmon.simulator.dynamics.supports import JITTER_STREAM
+from gearmon.simulator.geometry import HelicalPair
 from gearmon.simulator.scenario import Scenario
 from gearmon.simulator.simulation import acquisition
 
@@ -251,7 +252,10 @@ def drivetrain_metadata(
     op = scenario.section("operation")
     sensor = scenario.section("sensor")
     dt = scenario.section("drivetrain")
+    shaft = scenario.section("shaft_crack")
     first = machine.meshes[0].pair
+    if isinstance(first, HelicalPair):  # its cracks are the transverse slices'
+        first = first.transverse()
     per_crack = crack_labels(first, scenario.cracks)
     entry = None
     if scenario.bearings:
@@ -272,7 +276,7 @@ def drivetrain_metadata(
         "crack_severity": crack_severity(max(per_crack["crack_depth_percent"], default=0.0)),
         "bearing_defect": bearing_defect(scenario),
         **per_crack,
-        "shaft_crack_depth_ratio": None,
+        "shaft_crack_depth_ratio": None if shaft is None else shaft.depth_ratio,
         "fluctuation_amplitude_nm": 0.0,
         "fluctuation_frequency_hz": 0.0,
         "input_speed_rpm": list(op.speed_range_rpm),
@@ -297,6 +301,17 @@ def drivetrain_metadata(
                     "mean_mesh_stiffness_n_m": m.tvms.mean(),
                 }
                 for m in machine.meshes
+            ],
+            "shaft_cracks": [
+                {
+                    "nodes": [c.node_1, c.node_2],
+                    "depth_mm": 1e3 * c.depth,
+                    "depth_ratio": c.depth / c.diameter,
+                    "shaft_diameter_mm": 1e3 * c.diameter,
+                    "breathing": c.crack.breathing,
+                    "open_stiffness_loss": list(c.crack.open_stiffness),
+                }
+                for c in machine.shaft_cracks
             ],
         },
         "decimation": _decimation(sensor, factor),

@@ -43,6 +43,7 @@ ISO 6336-1:2006, Clause 9; ISO 21771:2007 (helical geometry).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
@@ -53,11 +54,18 @@ import numpy as np
 from gearmon.core.kinematics import WHEELS, hunting_period_revolutions
 from gearmon.errors import ParameterError
 from gearmon.simulator.geometry import HelicalPair
-from gearmon.simulator.sections import CALIBRATIONS
+from gearmon.simulator.sections import CALIBRATIONS, StiffnessOptions
 from gearmon.simulator.stiffness.iso6336 import iso6336_stiffness
 from gearmon.simulator.stiffness.mesh import mesh_stiffness
+from gearmon.simulator.stiffness.table import PiecewiseTVMS, tvms_table
 
-__all__ = ["HelicalCrackReport", "HelicalMeshStiffness", "helical_mesh_stiffness"]
+__all__ = [
+    "HelicalCrackReport",
+    "HelicalMeshStiffness",
+    "HelicalTVMS",
+    "helical_mesh_stiffness",
+    "helical_tvms_table",
+]
 
 
 @dataclass(frozen=True)
@@ -369,4 +377,116 @@ def helical_mesh_stiffness(
         calibration_factor=factor,
         cracks=reports,
         options={"n_slices": n, **spur, "calibration": calibration},
+    )
+
+
+@dataclass(frozen=True)
+class HelicalTVMS:
+    """A helical mesh's slice sums over the pinion angle, as the dynamics sees them.
+
+    Three :class:`~gearmon.simulator.stiffness.table.PiecewiseTVMS` tables with the same breaks
+    (every slice's contact switches) and period: the transverse total ``sum k_i`` [N/m] and its
+    first and second moments about the entry face ``sum k_i z_i`` [N] and ``sum k_i z_i^2``
+    [N m] (positive, so they are tables of the same kind), from which a mesh element takes its
+    moments about the mesh plane
+    (:meth:`gearmon.simulator.elements.mesh.GearMesh.stiffness_matrix`).
+
+    Attributes
+    ----------
+    total, moment_1, moment_2 : PiecewiseTVMS
+    slice_z : ndarray
+        Slice centres from the entry face [m].
+    calibration_factor : float
+        The ISO 6336 scale applied (1 without calibration).
+    """
+
+    total: PiecewiseTVMS
+    moment_1: PiecewiseTVMS
+    moment_2: PiecewiseTVMS
+    slice_z: np.ndarray
+    calibration_factor: float = 1.0
+
+
+def helical_tvms_table(
+    pair: HelicalPair,
+    options: StiffnessOptions | None = None,
+    cracks: Sequence[Any] = (),
+    *,
+    n_slices: int = 50,
+    tangential_load: float | None = None,
+    n_samples: int = 9,
+) -> HelicalTVMS:
+    """The slice TVMS of ``pair`` and its moments, tabulated between every slice's switches.
+
+    Each slice is the transverse spur pair of width b / n (its own table,
+    :func:`~gearmon.simulator.stiffness.table.tvms_table`, cracks across the whole face) shifted
+    by ``z_i tan(beta_b) / r_b1`` in pinion angle, as in :func:`helical_mesh_stiffness`; the sums
+    are sampled at ``n_samples`` angles across each segment between consecutive switches of any
+    slice, within which every slice is smooth, so a step grid split at the breaks sees each
+    slice's jump at its own angle.
+
+    Parameters
+    ----------
+    pair : HelicalPair
+    options : StiffnessOptions, optional
+        The ``[stiffness]`` table; ``calibration = "iso6336"`` scales the three tables by
+        ``c_gamma b / k_mean`` of the helical pair (ISO 6336-1 extended to helical gears).
+    cracks : sequence of Crack
+        Tooth-root cracks across the whole face.
+    n_slices : int
+        Slices; default 50.
+    tangential_load : float, optional
+        Nominal tangential load [N] for ISO 6336's low-load correction.
+    n_samples : int
+        Samples per segment (the segments are a fraction 1 / (2 n) of a mesh cycle or less).
+
+    Returns
+    -------
+    HelicalTVMS
+
+    References
+    ----------
+    See the module docstring.
+    """
+    if isinstance(n_slices, bool) or int(n_slices) != n_slices or n_slices < 1:
+        raise ParameterError(f"n_slices must be an integer >= 1, got {n_slices!r}")
+    opts = options if options is not None else StiffnessOptions()
+    raw = dataclasses.replace(opts, calibration="none")
+    n = int(n_slices)
+    b = pair.face_width
+    z = (np.arange(n) + 0.5) * b / n
+    slice_pair = pair.transverse(face_width_mm=pair.face_width_mm / n)
+    shift = z * math.tan(pair.base_helix_angle) / slice_pair.gear(0).rb
+    healthy = tvms_table(slice_pair, raw)
+    table = tvms_table(slice_pair, raw, tuple(cracks)) if cracks else healthy
+    period = table.period
+    # every slice's switches over the period, shifted to its place on the face
+    brk = ((table.breaks[None, :] + shift[:, None]) % period).ravel()
+    brk = np.unique(np.concatenate([[0.0], brk]))
+    keep = np.concatenate([[True], np.diff(brk) > 1e-12 * period])
+    brk = brk[keep]
+    if period - brk[-1] <= 1e-12 * period:
+        brk = brk[:-1]
+    ends = np.append(brk[1:], period)
+    mid = 0.5 * (brk + ends)
+    u = np.linspace(0.0, 1.0, int(n_samples))
+    theta = brk[:, None] + (ends - brk)[:, None] * u[None, :]
+    s0 = np.zeros_like(theta)
+    s1 = np.zeros_like(theta)
+    s2 = np.zeros_like(theta)
+    for i in range(n):
+        seg = table.segment(mid - shift[i])
+        k = table.evaluate(theta - shift[i], seg[:, None])
+        s0 += k
+        s1 += z[i] * k
+        s2 += z[i] ** 2 * k
+    factor = 1.0
+    if opts.calibration == "iso6336":
+        factor = iso6336_stiffness(pair, load=tangential_load).k_mean / (n * healthy.mean())
+    return HelicalTVMS(
+        total=PiecewiseTVMS(period=period, breaks=brk, values=factor * s0),
+        moment_1=PiecewiseTVMS(period=period, breaks=brk, values=factor * s1),
+        moment_2=PiecewiseTVMS(period=period, breaks=brk, values=factor * s2),
+        slice_z=z,
+        calibration_factor=factor,
     )

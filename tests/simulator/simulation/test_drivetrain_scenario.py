@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -248,3 +250,35 @@ def test_mesh_channels_carry_the_static_load():
     }
     with pytest.raises(ScenarioError, match="is a \\[drivetrain\\]'s"):
         scenario_from_dict(pair)
+
+
+def test_the_locomotive_scenarios_and_their_shaft_crack(tmp_path, capsys):
+    """Seed 003's scenarios: depths 0/30/40/50 mm at 3000 N m (a / D = d / 120 mm) and torques
+    1000/2000/3000 N m at 50 mm (axle torque x 17 / 105); a record's metadata names the crack
+    (condition shaft_crack, depth, breathing, its element's nodes); a [shaft_crack] whose shaft
+    keys are not the machine's is one line, exit 2, naming the key and both values."""
+    from gearmon.cli import main
+
+    depth = {d: load_scenario(f"locomotive_shaft_crack_{d}").section("shaft_crack").depth_ratio
+             for d in (30, 40, 50)}  # fmt: skip
+    assert depth == pytest.approx({d: d / 120 for d in (30, 40, 50)}, rel=1e-12)
+    assert load_scenario("locomotive_healthy").section("shaft_crack") is None
+    for torque in (1000, 2000, 3000):
+        s = load_scenario(f"locomotive_torque_{torque}")
+        assert s.section("operation").load_torque_nm * 17 / 105 == pytest.approx(torque, abs=0.05)
+        assert s.section("shaft_crack").depth_ratio == pytest.approx(50 / 120)
+    s = load_scenario("locomotive_shaft_crack_50")
+    short = s.replace(sensor=dataclasses.replace(s.section("sensor"), duration_s=0.02))
+    meta = simulate(short).metadata
+    assert (meta["condition"], meta["faults"]) == ("shaft_crack", ["shaft_crack"])
+    (crack,) = meta["drivetrain"]["shaft_cracks"]
+    assert crack["depth_mm"] == pytest.approx(50.0) and crack["breathing"] == "mayes_davies"
+    assert crack["nodes"] == [6, 7] and meta["drivetrain"]["meshes"][0]["teeth"] == [17, 105]
+    bad = tmp_path / "bad.toml"
+    bad.write_text(
+        'base = "locomotive_healthy"\n[shaft_crack]\nshaft_diameter_mm = 100\nspan_mm = 400\n'
+        "depth_ratio = 0.3\n"
+    )
+    assert main(["simulate", str(bad), "-o", str(tmp_path / "r.csv")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "shaft_diameter_mm must be 120" in err and "got 100" in err

@@ -11,7 +11,8 @@ from numpy.testing import assert_allclose
 from gearmon.errors import GeometryError, ParameterError
 from gearmon.simulator.cracks.tooth import Crack
 from gearmon.simulator.geometry import GearPair, HelicalPair, UndercutWarning
-from gearmon.simulator.stiffness.helical import helical_mesh_stiffness
+from gearmon.simulator.sections import StiffnessOptions
+from gearmon.simulator.stiffness.helical import helical_mesh_stiffness, helical_tvms_table
 from gearmon.simulator.stiffness.iso6336 import iso6336_stiffness
 from gearmon.simulator.stiffness.mesh import mesh_stiffness
 
@@ -162,3 +163,25 @@ def test_iso_calibration_hits_c_gamma():
     pair = seed_helical(8.0)
     r = helical_mesh_stiffness(pair, ANGLES[:50], calibration="iso6336")
     assert r.k_mean == pytest.approx(iso6336_stiffness(pair).k_mean, rel=1e-12)
+
+
+@pytest.mark.parametrize("cracked", [False, True])
+def test_the_dynamics_tables_are_the_slice_sums(cracked):
+    """:func:`helical_tvms_table` (the tables a drivetrain steps through: breaks at every slice's
+    own contact switches) gives :func:`helical_mesh_stiffness`'s total and both moments at 300
+    random angles within 5e-5 of their peaks (measured 3.1e-5 / 3.1e-5 / 3.3e-5: the slice
+    tables' linear interpolation), seed 003's pair, healthy and with a 30 % pinion crack; one
+    break per slice entry and exit over the period plus the origin (2 x 50 + 1 a mesh cycle,
+    17 x 100 + 1 a revolution with the crack); ISO calibration makes the total's mean
+    c_gamma b (to 2.3e-7: the two trapezoid rules' grids)."""
+    pair = HelicalPair(**LOCO)
+    cracks = [Crack(gear="pinion", tooth=0, depth_percent=30.0, angle_deg=45.0)] if cracked else []
+    table = helical_tvms_table(pair, cracks=cracks)
+    theta = np.random.default_rng(2).uniform(0.0, 2.0 * math.pi, 300)
+    ref = helical_mesh_stiffness(pair, theta, cracks=cracks)
+    for tab, want in ((table.total, ref.k_total), (table.moment_1, ref.moment_1),
+                      (table.moment_2, ref.moment_2)):  # fmt: skip
+        assert np.max(np.abs(tab.evaluate(theta) - want)) < 5e-5 * np.max(want)
+    assert table.total.breaks.size == (17 if cracked else 1) * 100 + 1
+    iso = helical_tvms_table(pair, StiffnessOptions(calibration="iso6336"), cracks=())
+    assert iso.total.mean() == pytest.approx(iso6336_stiffness(pair).k_mean, rel=1e-6)
