@@ -154,7 +154,9 @@ class Scenario:
             named = [sensor.location, *(c.rsplit("_", 1)[0] for c in sensor.channels)]
             named += [c for c in sensor.channels if c in sections.DRIVETRAIN_MESH_CHANNELS]
             for c in named:
-                if c in sections.DRIVETRAIN_LOCATIONS or c in sections.DRIVETRAIN_MESH_CHANNELS:
+                drive = (c in sections.DRIVETRAIN_LOCATIONS or c in sections.DRIVETRAIN_MESH_CHANNELS
+                         or (c is not None and sections.NODE_SENSOR.fullmatch(c)))  # fmt: skip
+                if drive:
                     raise ScenarioError(
                         f"sensor {c!r} is a [drivetrain]'s; a gear pair records "
                         + ", ".join(sections.LOCATIONS)
@@ -210,27 +212,39 @@ class Scenario:
                     "the speed; give load_torque_nm, the output torque): remove it"
                 )
         self._check_sensor_on(
-            "drivetrain", sections.DRIVETRAIN_LOCATIONS, sections.DRIVETRAIN_MESH_CHANNELS
-        )
+            "drivetrain", sections.DRIVETRAIN_LOCATIONS, sections.DRIVETRAIN_MESH_CHANNELS,
+            nodes=True,
+        )  # fmt: skip
 
     def _check_sensor_on(
-        self, what: str, locations: tuple[str, ...], others: tuple[str, ...] = ()
+        self,
+        what: str,
+        locations: tuple[str, ...],
+        others: tuple[str, ...] = (),
+        *,
+        nodes: bool = False,
     ) -> None:
         """The ``[sensor]`` of a scenario without a gear pair records its own ``locations``
-        (location, and ``<location>_<quantity>`` channels) and channels ``others`` only."""
+        (location, and ``<location>_<quantity>`` channels) and channels ``others`` only, and
+        with ``nodes`` any ``node_<k>_<dof>`` (a drivetrain's; the machine checks k)."""
         sensor = self._tables.get("sensor")
         if sensor is None:
             return
-        if sensor.location is not None and sensor.location not in locations:
+        names = [*locations, *([sections.NODE_SENSOR_NAME] if nodes else [])]
+
+        def on(loc: str) -> bool:
+            return loc in locations or (nodes and bool(sections.NODE_SENSOR.fullmatch(loc)))
+
+        if sensor.location is not None and not on(sensor.location):
             raise ScenarioError(
                 f"sensor location {sensor.location!r} is not on the {what}; choose from "
-                + ", ".join(locations)
+                + ", ".join(names)
             )
         for c in sensor.channels:
-            if c not in others and not any(c.startswith(f"{loc}_") for loc in locations):
+            if c not in others and not on(c.rsplit("_", 1)[0]):
                 raise ScenarioError(
                     f"sensor channels entry {c!r} is not on the {what}; it records "
-                    + ", ".join([*(f"{loc}_<quantity>" for loc in locations), *others])
+                    + ", ".join([*(f"{loc}_<quantity>" for loc in names), *others])
                 )
 
     @property

@@ -27,11 +27,12 @@ import dataclasses
 import functools
 import math
 import numbers
+import re
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import Any
 
-from gearmon.errors import GearmonError, ScenarioError, check_choice, check_range
+from gearmon.errors import GearmonError, ScenarioError, check_choice, check_range, nearest
 
 __all__ = [
     "CALIBRATIONS",
@@ -109,6 +110,10 @@ class KeySpec:
     bounds : str
         The range in words where it depends on other keys (``"(0, span_mm)"``); the table
         checks it. Replaces the static ``low``/``high`` text.
+    pattern : re.Pattern or None
+        With ``choices``: words matching it are allowed too (``node_<k>_<dof>``).
+    pattern_name : str
+        The pattern in words, for messages and the documentation.
     """
 
     unit: str
@@ -127,11 +132,14 @@ class KeySpec:
     subtable: Any = None
     required: bool = False
     bounds: str = ""
+    pattern: re.Pattern | None = None
+    pattern_name: str = ""
 
     def allowed(self) -> str:
         """The allowed values in words (for messages and the documentation)."""
         if self.choices is not None:
-            return " | ".join(repr(c) for c in self.choices)
+            words = [repr(c) for c in self.choices]
+            return " | ".join(words + ([self.pattern_name] if self.pattern is not None else []))
         if self.kind == "bool":
             return "true | false"
         if self.kind in ("str", "table", "any"):
@@ -167,6 +175,10 @@ def check_value(name: str, spec: KeySpec, value: Any, error: type[GearmonError])
     table stores it (an ``int`` for an integer key). Raises ``error`` naming ``name``, the value
     and the allowed range."""
     if spec.choices is not None:
+        if spec.pattern is not None and isinstance(value, str) and spec.pattern.fullmatch(value):
+            return value
+        if spec.pattern is not None and value not in spec.choices:
+            raise error(f"{name} must be one of {spec.allowed()}, got {value!r}")
         return check_choice(name, value, spec.choices, error=error)
     if spec.kind == "bool":
         if not isinstance(value, bool):
@@ -346,6 +358,10 @@ LOCATIONS: dict[str, tuple[int, str]] = {
 #: the sensor locations of a ``[drivetrain]``: the housing at the input shaft's bearing (seed
 #: 002's accelerometer on the end cover at node 5), x (along the centre lines) and y
 DRIVETRAIN_LOCATIONS = ("housing_x", "housing_y")
+#: a [drivetrain] sensor at any node and DOF of its machine: ``node_<k>_<dof>``, k the 0-based
+#: node (the machine's module lists them), dof one of u_x, u_y, theta_x, theta_y, theta_z
+NODE_SENSOR = re.compile(r"node_(0|[1-9][0-9]*)_(u_x|u_y|theta_x|theta_y|theta_z)")
+NODE_SENSOR_NAME = "node_<k>_<u_x|u_y|theta_x|theta_y|theta_z>"
 QUANTITIES = ("displacement", "velocity", "acceleration")
 EXTRA_CHANNELS = ("dte", "mesh_force")
 #: a [drivetrain]'s mesh channels: each stage's dynamic transmission error [m] and mesh force [N]
@@ -557,8 +573,11 @@ class Sensor:
         unit="",
         kind="str",
         choices=tuple(LOCATIONS) + DRIVETRAIN_LOCATIONS,
+        pattern=NODE_SENSOR,
+        pattern_name=NODE_SENSOR_NAME,
         doc="DOF recorded; default pinion_y, or the (faulty) bearing's housing with a "
-        "[bearing]; a [drivetrain]'s housing_x or housing_y (default)",
+        "[bearing]; a [drivetrain]'s housing_x or housing_y (default), or any node and DOF "
+        "of its machine (node_6_u_y)",
     )
     noise_snr_db: float | None = key(
         None,
@@ -587,7 +606,7 @@ class Sensor:
         unit="",
         kind="any",
         doc="extra channels: dte, mesh_force or <location>_<quantity>; a [drivetrain]'s "
-        "stage_<k>_dte and stage_<k>_mesh_force",
+        "stage_<k>_dte and stage_<k>_mesh_force, and node_<k>_<dof>_<quantity>",
     )
 
     def __post_init__(self) -> None:
@@ -605,7 +624,17 @@ class Sensor:
         allowed = EXTRA_CHANNELS + DRIVETRAIN_MESH_CHANNELS
         allowed += tuple(f"{loc}_{q}" for loc in locations for q in QUANTITIES)
         for c in chans:
-            check_choice("sensor channels entry", c, allowed, error=ScenarioError)
+            loc, _, q = c.rpartition("_") if isinstance(c, str) else ("", "", "")
+            if c in allowed or (NODE_SENSOR.fullmatch(loc) and q in QUANTITIES):
+                continue  # a [drivetrain] node's displacement, velocity or acceleration
+            hint = nearest(str(c), allowed)
+            raise ScenarioError(
+                "sensor channels entry must be dte, mesh_force or <location>_<quantity> "
+                f"(locations {' | '.join(locations)}; quantities {' | '.join(QUANTITIES)}), "
+                "or a [drivetrain]'s stage_<k>_dte, stage_<k>_mesh_force or "
+                f"node_<k>_<dof>_<quantity>, got {c!r}"
+                + (f" (did you mean {hint!r}?)" if hint else "")
+            )
         object.__setattr__(self, "channels", chans)
 
 

@@ -21,11 +21,14 @@ the choices, and where they come from:
   gear's on the 200 mm axle seat (solid: a webbed gear weighs about half of its 867 kg); the
   TVMS's rim bores 90 mm (the integral pinion, whose body Sainsot's rim formula stands in for)
   and 200 mm;
-- wheels: solid steel discs of the 1250 mm tread diameter (fr 34.9 Hz at 80 km/h with the
-  ratio 6.176 gives 1.25 m) and 67.5 mm: 650 kg, about a monobloc locomotive wheel's mass, on
-  the rail by the linearised Hertz contact of Zhai's wheel-rail law ``delta = G P^(2/3)``,
-  ``G = 4.57e-8 R^-0.149`` at half a 25 t axle load: 1.52e9 N/m vertically (y) and Mindlin's
-  tangential ratio ``2 (1 - nu) / (2 - nu)`` of it longitudinally (x);
+- wheels: steel discs of the 1250 mm tread diameter (fr 34.9 Hz at 80 km/h with the ratio
+  6.176 gives 1.25 m), 67.5 mm thick on the 200 mm axle: 634 kg (650 kg with the axle inside
+  them), about a monobloc locomotive wheel's mass, on the rail by the linearised Hertz contact
+  of Zhai's wheel-rail law ``delta = G P^(2/3)``, ``G = 4.57e-8 R^-0.149`` at half a 25 t axle
+  load: 1.52e9 N/m vertically (y) and Mindlin's tangential ratio ``2 (1 - nu) / (2 - nu)`` of
+  it longitudinally (x), both on the axle's centre: the rolling constraint at the contact point
+  (``u_x + R theta_z``) and the creep are left out, so the axle's twist meets only its
+  inertia, the gear and the load;
 - bearings: linear, 1e9 N/m radial (the order of a 120 mm cylindrical roller bearing at the
   seed's 20 kN per bearing by Palmgren's line-contact law, softened by its seat), the motor-side
   one into a housing patch (gearmon's 1 kg, 5 kHz, 5 % end-cover patch of the two-stage
@@ -177,7 +180,7 @@ def locomotive_drive(
     a.add_disc(pinion, RigidDisc.solid(2 * g1.rf, 0.174, lay["pinion_shaft_diameter"]))
     a.add_disc(gear, RigidDisc.solid(2 * g2.rf, pair.face_width, lay["axle_diameter"]),
                spin=spin_axle)  # fmt: skip
-    wheel = RigidDisc.solid(lay["wheel_diameter"], lay["wheel_width"])
+    wheel = RigidDisc.solid(lay["wheel_diameter"], lay["wheel_width"], lay["axle_diameter"])
     k_t, k_n = wheel_rail_stiffness()
     for w in lay["wheels"]:
         a.add_disc(o + w * r, wheel, spin=spin_axle)

@@ -221,7 +221,10 @@ class CrackableShaft:
         The table's shaft keys must be this shaft's (``shaft_diameter_mm``, ``span_mm``,
         ``gear_position_mm`` when given): the machine fixes them, the table states them, and a
         mismatch is an error that names both. ``crack_position_mm`` (from the first bearing,
-        default the gear's) places the crack in the element that holds it; its compliances are
+        default the gear's) places the crack in the element that holds it (a crack at a node,
+        within 1e-9 m, in the element that starts there, on the far side from the first
+        bearing: at the gear node that is the side away from the first bearing, where the gear's
+        mesh couple does not act; its compliances are
         :func:`~gearmon.simulator.cracks.shaft.crack_compliance` of the element's section and
         material at depth ``depth_ratio D``.
         """
@@ -242,6 +245,9 @@ class CrackableShaft:
         pos_mm = section.crack_position_mm if section.crack_position_mm is not None else gear_mm
         zc = self.first_bearing_z + pos_mm * 1e-3
         zs = np.asarray(self.z)
+        near = int(np.argmin(np.abs(zs - zc)))
+        if abs(zs[near] - zc) <= 1e-9:
+            zc = float(zs[near])  # at a node: rounding must not choose the side
         k = int(np.clip(np.searchsorted(zs, zc, side="right") - 1, 0, len(self.elements) - 1))
         el = self.elements[k]
         depth = section.depth_ratio * el.outer_diameter
@@ -609,9 +615,13 @@ class Drivetrain:
             left = right.copy()
             # at a switch node the step arriving ends in the segment before, the next starts in
             # the switch's own segment (set from the switch, not from a rounded angle)
+            # (two switches merged onto one node: the step arriving ends before the first,
+            # the next starts in the last one's segment)
             at = np.searchsorted(t, switches[j])
-            right[at] = segments[j]
-            left[at] = segments[j] - 1
+            right[at] = np.iinfo(np.int64).min  # segments count negative before t = 0
+            np.maximum.at(right, at, segments[j])
+            left[at] = np.iinfo(np.int64).max
+            np.minimum.at(left, at, segments[j] - 1)
             m_e = 1.0 / float(u[:, 2 * j] @ minv_u[:, 2 * j])
             for seg, kk, cc in ((left, k_l, c_l), (right, k_r, c_r)):
                 s0, s1, s2 = mesh.normal_moments(theta, seg)

@@ -28,7 +28,7 @@ from gearmon.simulator.drivetrain.two_stage import stage_1_pair, two_stage_gearb
 from gearmon.simulator.dynamics.newmark import integrate
 from gearmon.simulator.dynamics.supports import JITTER_STREAM, jitter_rng
 from gearmon.simulator.scenario import Scenario
-from gearmon.simulator.sections import DRIVETRAIN_MESH_CHANNELS, QUANTITIES
+from gearmon.simulator.sections import DRIVETRAIN_MESH_CHANNELS, NODE_SENSOR, QUANTITIES
 from gearmon.simulator.simulation import acquisition
 from gearmon.simulator.simulation.labels import drivetrain_metadata
 from gearmon.simulator.simulation.record import CHANNEL_UNITS, UNITS, Record
@@ -136,6 +136,18 @@ def simulate_drivetrain(
     )
 
 
+def _node_dof(machine: Drivetrain, name: str, node: int, dof: str) -> tuple[int, str]:
+    """``(node, dof)`` of a ``node_<k>_<dof>`` sensor, checked against the machine."""
+    a = machine.assembly
+    if node >= a.n_nodes:
+        raise ScenarioError(
+            f"sensor node_{node}_{dof}: the {name} machine has nodes 0 to {a.n_nodes - 1}"
+        )
+    if a.dof(node, dof) in a.fixed:
+        raise ScenarioError(f"sensor node_{node}_{dof}: that DOF is fixed in the {name} machine")
+    return node, dof
+
+
 def simulate_drivetrain_scenario(
     scenario: Scenario, *, max_steps: float = math.inf, max_memory: float = math.inf
 ) -> Record:
@@ -145,8 +157,9 @@ def simulate_drivetrain_scenario(
     ``[stiffness]`` options and ``[operation]`` torque and initial angle, simulated at its
     speed (:func:`simulate_drivetrain`), and made a record as a gear record is: the primary
     channel ``<location>_<quantity>_<unit>`` (default the housing y acceleration) and any
-    extra ``[sensor] channels`` (other housing DOFs and quantities; each stage's
-    ``stage_<k>_dte_m`` and ``stage_<k>_mesh_force_n``), the sensor's noise and tachometer
+    extra ``[sensor] channels`` (other housing DOFs and quantities; any node's DOF,
+    ``node_<k>_<dof>``, in m or rad; each stage's ``stage_<k>_dte_m`` and
+    ``stage_<k>_mesh_force_n``), the sensor's noise and tachometer
     (:func:`gearmon.simulator.simulation.acquisition.add_sensor_outputs`), the metadata
     (:func:`gearmon.simulator.simulation.labels.drivetrain_metadata`).
 
@@ -195,6 +208,9 @@ def simulate_drivetrain_scenario(
     for w in wanted:
         loc, q = w.rsplit("_", 1)
         outputs.append((loc, QUANTITIES.index(q)))
+        node = NODE_SENSOR.fullmatch(loc)
+        if node is not None:
+            machine.sensors[loc] = _node_dof(machine, dt.machine, int(node[1]), node[2])
     rpm = op.speed_range_rpm[0]
     rec = simulate_drivetrain(
         machine, speed_rpm=rpm, load_torque_nm=op.load_torque_nm,
@@ -203,12 +219,12 @@ def simulate_drivetrain_scenario(
         outputs=outputs, max_steps=max_steps, max_memory=max_memory,
         bearing_rng=jitter_rng(sensor.seed, JITTER_STREAM),
     )  # fmt: skip
-    channels = {
-        f"{loc}_{QUANTITIES[k]}_{UNITS[('linear', QUANTITIES[k])]}": rec.channels[
+    channels = {}
+    for loc, k in outputs:
+        kind = "angular" if machine.sensors[loc][1].startswith("theta") else "linear"
+        channels[f"{loc}_{QUANTITIES[k]}_{UNITS[(kind, QUANTITIES[k])]}"] = rec.channels[
             f"{loc}_{QUANTITIES[k]}"
         ]
-        for loc, k in outputs
-    }
     for c in meshes:  # stage_<k>_dte [m], stage_<k>_mesh_force [N], from the integrator
         stage = "_".join(c.split("_")[:2])  # "stage_<k>"
         kind = c[len(stage) + 1 :]  # "dte" | "mesh_force"

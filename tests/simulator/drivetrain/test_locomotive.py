@@ -65,7 +65,7 @@ def test_seed_003s_pair_speed_and_wheel_rail_contact(drive):
 def test_modes_converged_and_kept_by_the_reduction(drive):
     """Refining every element twice moves the first 20 modes (39.2 Hz ... 1.07 kHz) by under
     1e-3 (measured 6.4e-4); the default reduction (3 max(3 fm, fs / 2) = 30 kHz: 137 -> 123
-    DOFs) keeps them within 0.5 % of the full model's (measured 2e-5)."""
+    DOFs) keeps them within 0.5 % of the full model's (measured 2.8e-6)."""
     f_full, _ = drive.modes(20)
     fine, _ = locomotive_drive(refine=2).modes(20)
     assert np.max(np.abs(fine / f_full - 1)) < 1e-3
@@ -157,10 +157,10 @@ def breathing_records():
 @pytest.mark.slow
 def test_the_two_breathing_laws_sidebands(breathing_records):
     """0.5 s at the housing, 50 mm crack (a / D = 0.417), 3000 N m. Healthy: no fr sidebands
-    (1e-5 of the fm line). Mayes & Davies (open once per revolution): fm +- fr as strong as
-    fm +- 2 fr (odd / even 0.72, measured), the seed's reported fm +- fr. Seed 003's own
-    cos^2(phi) (closed twice per revolution): the even sidebands only, up to the weak odd ones
-    the rotating anisotropy leaves (odd / even 0.07)."""
+    (3.3e-5 of the fm line, the window's leakage). Mayes & Davies (open once per revolution):
+    fm +- fr nearly as strong as fm +- 2 fr (odd / even 0.66, measured), the seed's reported
+    fm +- fr. Seed 003's own cos^2(phi) (closed twice per revolution): the even sidebands only,
+    up to the weak odd ones the rotating anisotropy leaves (odd / even 0.021)."""
     rec = breathing_records
     odd = {k: _amp(y, FM - FR) + _amp(y, FM + FR) for k, y in rec.items()}
     even = {k: _amp(y, FM - 2 * FR) + _amp(y, FM + 2 * FR) for k, y in rec.items()}
@@ -186,3 +186,22 @@ def test_a_shaft_crack_in_the_two_stage_gearbox():
     )
     side = {k: _amp(y, 875.0) + _amp(y, 925.0) for k, y in (("h", y_h), ("c", y_c))}
     assert side["c"] > 10 * side["h"]
+
+
+@pytest.mark.parametrize("refine", [1, 2, 3])
+def test_a_crack_at_a_node_takes_the_element_after_it(refine):
+    """At the pinion (0.1 + 0.2 m = 0.30000000000000004 in floating point) the crack goes into
+    the element that starts at the pinion node, at s = 0, whatever the rounding: the two sides
+    differ by 12 % of the crack's added deflection (the helical mesh couple acts at the node),
+    so the side is a rule, not an accident; crack_position_mm = 260 lands inside its element."""
+    drive = locomotive_drive(refine=refine, shaft_crack=crack_50())
+    (c,) = drive.shaft_cracks
+    pinion = LOCOMOTIVE["pinion_node"] * refine
+    assert (c.node_1, c.node_2, c.crack.position) == (pinion, pinion + 1, 0.0)
+    inside = ShaftCrack(shaft_diameter_mm=120, span_mm=400, depth_ratio=0.25,
+                        crack_position_mm=260.0)  # fmt: skip
+    (c,) = locomotive_drive(refine=refine, shaft_crack=inside).shaft_cracks
+    le = 0.05 / refine
+    assert c.node_1 == math.floor(0.36 / le) and c.crack.position == pytest.approx(
+        0.36 - c.node_1 * le, abs=1e-12
+    )

@@ -282,3 +282,39 @@ def test_the_locomotive_scenarios_and_their_shaft_crack(tmp_path, capsys):
     assert main(["simulate", str(bad), "-o", str(tmp_path / "r.csv")]) == 2
     err = capsys.readouterr().err.strip()
     assert err.count("\n") == 0 and "shaft_diameter_mm must be 120" in err and "got 100" in err
+
+
+def test_a_sensor_at_any_node_and_dof(tmp_path):
+    """``node_<k>_<dof>`` records any DOF of the machine (kept on the reduction's boundary):
+    the two-stage gearbox's stage-1 pinion (node 6, seed node 7) displaces along the line of
+    action by its static share under load (the mean over 50 ms within 1 % of the static
+    solution), its twist comes in rad; a node beyond the machine, a fixed DOF, a gear pair
+    given a node sensor, a malformed name: each a one-line error naming it."""
+    from gearmon.simulator.drivetrain.two_stage import two_stage_gearbox
+
+    tables = {
+        **load_scenario("two_stage_healthy").to_dict(),
+        "sensor": {"sample_rate_hz": 20000, "duration_s": 0.05, "location": "node_6_u_y",
+                   "quantity": "displacement", "channels": ["node_6_theta_z_velocity"]},
+    }  # fmt: skip
+    rec = simulate(scenario_from_dict(tables))
+    assert sorted(rec.channels) == ["node_6_theta_z_velocity_rad_s", "node_6_u_y_displacement_m"]
+    box = two_stage_gearbox()
+    _, k, _ = box.structure()
+    f = np.zeros(k.shape[0])
+    f[box._free_index(box.output_node, "theta_z")] = -100.0
+    q = np.linalg.solve(k + box.mean_mesh_stiffness(), f)
+    static = q[box._free_index(6, "u_y")]
+    assert np.mean(rec.signal) == pytest.approx(static, rel=0.01)
+    for location, match in (
+        ("node_99_u_x", "has nodes 0 to 32"),
+        ("node_32_theta_x", "that DOF is fixed"),
+    ):
+        bad = {**tables, "sensor": {**tables["sensor"], "location": location, "channels": []}}
+        with pytest.raises(ScenarioError, match=match):
+            simulate(scenario_from_dict(bad))
+    with pytest.raises(ScenarioError, match="is a \\[drivetrain\\]'s"):
+        scenario_from_dict({**load_scenario("healthy").to_dict(), "sensor": {
+            "sample_rate_hz": 20000, "duration_s": 0.1, "location": "node_3_u_y"}})  # fmt: skip
+    with pytest.raises(ScenarioError, match=r"must be one of .*node_<k>_<u_x"):
+        scenario_from_dict({**tables, "sensor": {**tables["sensor"], "location": "node_3_u_z"}})
