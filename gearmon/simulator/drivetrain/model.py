@@ -31,6 +31,7 @@ gyroscopic rotors).
 
 from __future__ import annotations
 
+import hashlib
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -500,12 +501,10 @@ class Drivetrain:
         m_full, k_full = a.mass(), a.stiffness()
         u_full = self.mesh_columns()
         n_free = m_full.shape[0]
+        cut = None
         if reduce:
             cut = self.default_cutoff(speed, fs) if cutoff_hz is None else float(cutoff_hz)
-            red = craig_bampton(m_full, k_full, self.boundary(), cutoff_hz=cut)
-            tmat = red.transformation
-        else:
-            tmat = np.eye(n_free)
+        tmat, modes = _structure_basis(m_full, k_full, self.boundary(), cut, modal)
         mass = tmat.T @ m_full @ tmat
         k0 = tmat.T @ k_full @ tmat
         dash = tmat.T @ a.damping() @ tmat  # the supports' dashpots (a few DOFs)
@@ -514,8 +513,7 @@ class Drivetrain:
         if modal:
             # the structure's modes: M = I, K and Rayleigh's C diagonal; the dashpots and the
             # meshes low-rank terms; the gyroscopic matrix (optional) stays dense
-            w2s, phi = scipy.linalg.eigh(k0, mass)
-            w2s = np.maximum(w2s, 0.0)
+            w2s, phi = modes
             tmat = tmat @ phi
             dash = phi.T @ dash @ phi
             gyro = None if gyro is None else phi.T @ gyro @ phi
@@ -699,6 +697,39 @@ class Drivetrain:
             natural_frequencies=fn,
             bearing=brg_info,
         )
+
+
+_BASES: dict[str, tuple[np.ndarray, tuple | None]] = {}
+
+
+def _structure_basis(
+    mass: np.ndarray, stiffness: np.ndarray, boundary: np.ndarray, cutoff: float | None,
+    modal: bool,
+) -> tuple[np.ndarray, tuple[np.ndarray, np.ndarray] | None]:  # fmt: skip
+    """The Craig-Bampton transformation (``cutoff`` None: the identity) and, with ``modal``,
+    the reduced structure's modes ``(omega^2, phi)``, cached by the matrices' contents (a
+    dataset's records of one machine share them; the same arrays a fresh computation gives,
+    read-only)."""
+    digest = hashlib.sha1()
+    for x in (mass, stiffness, np.asarray(boundary, dtype=np.int64)):
+        digest.update(np.ascontiguousarray(x).tobytes())
+    digest.update(repr((cutoff, modal, mass.shape)).encode())
+    key = digest.hexdigest()
+    if key not in _BASES:
+        if cutoff is None:
+            tmat = np.eye(mass.shape[0])
+        else:
+            tmat = craig_bampton(mass, stiffness, boundary, cutoff_hz=cutoff).transformation
+        modes = None
+        if modal:
+            w2s, phi = scipy.linalg.eigh(tmat.T @ stiffness @ tmat, tmat.T @ mass @ tmat)
+            modes = (np.maximum(w2s, 0.0), phi)
+        for x in (tmat, *(modes or ())):
+            x.setflags(write=False)
+        if len(_BASES) >= 8:
+            _BASES.pop(next(iter(_BASES)))
+        _BASES[key] = (tmat, modes)
+    return _BASES[key]
 
 
 def _rank_two_sum(u: np.ndarray, matrices: list) -> np.ndarray:

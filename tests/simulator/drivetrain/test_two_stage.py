@@ -181,3 +181,23 @@ def test_the_outer_race_defect_shows_bpfo_at_node_5():
     assert lines["outer"][0] > 10 * lines["healthy"][0]
     assert lines["outer"][1] > 10 * lines["healthy"][1]
     assert records["outer"].metadata["faults"] == ["bearing"]
+
+
+def test_the_reduction_is_cached_by_the_matrices(gearbox):
+    """A second plan of the same machine reuses its Craig-Bampton and modal basis (the same
+    read-only arrays, so the same problem to the bit); a different machine (its elements cut
+    in two) gets its own."""
+    from gearmon.simulator.drivetrain import model
+
+    kw = {"speed_rpm": 1500.0, "load_torque_nm": 100.0, "duration_s": 0.01,
+          "sample_rate_hz": 20e3}  # fmt: skip
+    first = gearbox.plan(**kw)
+    count = len(model._BASES)
+    again = two_stage_gearbox().plan(**kw)
+    assert len(model._BASES) == count
+    assert np.array_equal(first.transformation, again.transformation)
+    assert np.array_equal(first.problem.k_left, again.problem.k_left)
+    cached = next(iter(model._BASES.values()))[0]
+    assert not cached.flags.writeable
+    finer = two_stage_gearbox(refine=2).plan(**kw)
+    assert finer.transformation.shape[0] != first.transformation.shape[0]
