@@ -205,3 +205,28 @@ def test_a_crack_at_a_node_takes_the_element_after_it(refine):
     assert c.node_1 == math.floor(0.36 / le) and c.crack.position == pytest.approx(
         0.36 - c.node_1 * le, abs=1e-12
     )
+
+
+@pytest.mark.slow
+def test_reduced_record_against_the_full_model(drive):
+    """30 ms after 20 ms of settling, both at 1.8 MHz (the full model's 137 DOFs, dense):
+    the default reduction (cut-off 3 max(3 fm, fs / 2) = 30 kHz, 123 DOFs) gives the housing
+    RMS within 1 % (measured +0.08 % y, +0.02 % x); the two-stage gearbox's factor 2 (20 kHz,
+    101 DOFs) would not (+2.0 % y): why this machine carries its own factor."""
+    import dataclasses
+
+    kw = {"speed_rpm": RPM, "load_torque_nm": AXLE_TORQUE, "duration_s": 0.03,
+          "settling_time_s": 0.02, "factor": 90,
+          "outputs": [("housing_y", 2), ("housing_x", 2)]}  # fmt: skip
+    full = simulate_drivetrain(drive, reduce=False, modal=False, **kw)
+    red = simulate_drivetrain(drive, **kw)
+    coarse = simulate_drivetrain(dataclasses.replace(drive, cutoff_factor=2.0), **kw)
+    assert (full.plan.problem.mass.shape[0], red.plan.problem.mass.shape[0]) == (137, 123)
+
+    def rms(rec, c):
+        return float(np.sqrt(np.mean(rec.channels[c] ** 2)))
+
+    for c in ("housing_y_acceleration", "housing_x_acceleration"):
+        assert rms(red, c) / rms(full, c) == pytest.approx(1.0, abs=0.01), c
+    y = "housing_y_acceleration"
+    assert rms(coarse, y) / rms(full, y) > 1.015
