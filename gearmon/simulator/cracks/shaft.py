@@ -60,13 +60,38 @@ from gearmon.errors import ScenarioError, check_range
 from gearmon.simulator.sections import check_keys, key, register
 
 __all__ = [
+    "BREATHING_LAWS",
     "ShaftCrack",
     "ShaftStiffness",
+    "closed_fraction",
     "crack_compliance",
     "journal_mass",
+    "principal_to_fixed",
     "shaft_stiffness",
     "support_increment",
 ]
+
+
+#: the breathing laws: ``mayes_davies`` cos^2(phi / 2), ``cos2`` (seed 003) cos^2(phi)
+BREATHING_LAWS = ("mayes_davies", "cos2")
+
+
+def closed_fraction(law: str, phi: np.ndarray) -> np.ndarray:
+    """Closed fraction f(phi) in [0, 1] of a breathing crack at crack angle ``phi`` [rad] (0:
+    closed): ``cos^2(phi / 2)`` (Mayes & Davies 1984, open once per revolution) or seed 003's
+    ``cos^2(phi)`` (twice)."""
+    phi = np.asarray(phi, dtype=float)
+    if law == "cos2":
+        return np.cos(phi) ** 2
+    return np.cos(0.5 * phi) ** 2
+
+
+def principal_to_fixed(k_xi: np.ndarray, k_eta: np.ndarray, psi: np.ndarray) -> np.ndarray:
+    """(xx, xy, yy) [shape (..., 3)] of the 2 x 2 symmetric matrix with ``k_xi`` along the
+    direction ``psi`` [rad from x] and ``k_eta`` across it."""
+    c, s = np.cos(psi), np.sin(psi)
+    return np.stack([k_xi * c * c + k_eta * s * s, (k_xi - k_eta) * c * s,
+                     k_xi * s * s + k_eta * c * c], axis=-1)  # fmt: skip
 
 
 @register("shaft_crack")
@@ -120,7 +145,7 @@ class ShaftCrack:
         "mayes_davies",
         unit="",
         kind="str",
-        choices=("mayes_davies", "cos2"),
+        choices=BREATHING_LAWS,
         doc="mayes_davies opens once per revolution, cos2 (seed 003) twice",
         source="Mayes & Davies (1984)",
     )
@@ -254,10 +279,8 @@ class ShaftStiffness:
     angle0: float
 
     def breathing_function(self, phi: np.ndarray) -> np.ndarray:
-        """Closed fraction f(phi) in [0, 1]: cos^2(phi/2) (Mayes & Davies) or cos^2(phi) (seed 003)."""
-        if self.breathing == "cos2":
-            return np.cos(phi) ** 2
-        return np.cos(0.5 * phi) ** 2
+        """Closed fraction f(phi) in [0, 1] (:func:`closed_fraction` of its law)."""
+        return closed_fraction(self.breathing, phi)
 
     def matrix(self, theta: np.ndarray) -> np.ndarray:
         """Shaft stiffness (kxx, kxy, kyy) [N/m] at pinion angles ``theta`` [rad], shape (..., 3).
@@ -271,12 +294,7 @@ class ShaftStiffness:
         f = self.breathing_function(phi)
         k_xi = self.open_xi + (self.closed - self.open_xi) * f
         k_eta = self.open_eta + (self.closed - self.open_eta) * f
-        psi = phi + 0.5 * math.pi  # direction of the crack normal
-        c, s = np.cos(psi), np.sin(psi)
-        kxx = k_xi * c * c + k_eta * s * s
-        kyy = k_xi * s * s + k_eta * c * c
-        kxy = (k_xi - k_eta) * c * s
-        return np.stack([kxx, kxy, kyy], axis=-1)
+        return principal_to_fixed(k_xi, k_eta, phi + 0.5 * math.pi)  # along the crack normal
 
 
 def shaft_stiffness(

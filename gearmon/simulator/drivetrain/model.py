@@ -115,28 +115,28 @@ class MeshSpec:
         angles ``theta`` [rad] within the segments ``seg`` (the element's term,
         :meth:`~gearmon.simulator.elements.mesh.GearMesh.stiffness_matrix`): the transverse
         sums over ``cos^2(beta_b)``, the entry-face moments moved to zeta = hand (z - b / 2)."""
-        proj = 1.0 / math.cos(self.element.base_helix_angle) ** 2
         k0 = self.tvms.evaluate(theta, seg)
         if self.moments is None:
-            zero = np.zeros_like(k0)
-            return proj * k0, zero, zero
-        m1 = self.moments[0].evaluate(theta, seg)
-        m2 = self.moments[1].evaluate(theta, seg)
+            return self._about_mesh_plane(k0, None)
+        return self._about_mesh_plane(k0, [t.evaluate(theta, seg) for t in self.moments])
+
+    def mean_moments(self) -> tuple[float, float, float]:
+        """Angle means of :meth:`normal_moments` (they are linear in the tables)."""
+        moments = None if self.moments is None else [t.mean() for t in self.moments]
+        return self._about_mesh_plane(self.tvms.mean(), moments)
+
+    def _about_mesh_plane(self, k0, moments):
+        """Transverse sum and entry-face moments (``None``: the load at the mesh plane) ->
+        (S0, S1, S2) along the normal about the mesh plane: zeta = hand (z - b / 2), over
+        cos^2(beta_b)."""
+        proj = 1.0 / math.cos(self.element.base_helix_angle) ** 2
+        if moments is None:
+            return proj * k0, 0.0 * k0, 0.0 * k0
+        m1, m2 = moments
         half = 0.5 * self.element.face_width
         s1 = self.element.hand * (m1 - half * k0)
         s2 = m2 - 2.0 * half * m1 + half * half * k0
         return proj * k0, proj * s1, proj * s2
-
-    def mean_moments(self) -> tuple[float, float, float]:
-        """Angle means of :meth:`normal_moments` (they are linear in the tables)."""
-        proj = 1.0 / math.cos(self.element.base_helix_angle) ** 2
-        k0 = self.tvms.mean()
-        if self.moments is None:
-            return proj * k0, 0.0, 0.0
-        m1, m2 = (t.mean() for t in self.moments)
-        half = 0.5 * self.element.face_width
-        s1 = self.element.hand * (m1 - half * k0)
-        return proj * k0, proj * s1, proj * (m2 - 2.0 * half * m1 + half * half * k0)
 
 
 @dataclass(frozen=True)
@@ -159,8 +159,8 @@ class ShaftCrackSpec:
     closed_direction : float
         Direction of the crack normal when closed, from x [rad]: the side of the shaft the mesh
         force on its gear pushes away from (the compressed side of the static bending).
-    depth, diameter : float
-        Crack depth and shaft diameter [m] (reported).
+    depth : float
+        Crack depth [m] (reported; the diameter is the element's).
     """
 
     node_1: int
@@ -171,7 +171,6 @@ class ShaftCrackSpec:
     angle0: float
     closed_direction: float
     depth: float
-    diameter: float
 
     def increment(self, speed: float, t: np.ndarray) -> np.ndarray:
         """The term's (xx, xy, yy) [N/m ...] at times ``t`` [s], input speed ``speed`` [rad/s]."""
@@ -261,7 +260,7 @@ class CrackableShaft:
         return ShaftCrackSpec(
             node_1=self.nodes[k], node_2=self.nodes[k + 1], crack=crack, spin=self.spin,
             phase=self.phase, angle0=math.radians(section.crack_angle_deg),
-            closed_direction=self.closed_direction, depth=depth, diameter=el.outer_diameter,
+            closed_direction=self.closed_direction, depth=depth,
         )  # fmt: skip
 
 
@@ -621,14 +620,11 @@ class Drivetrain:
             left[at] = np.iinfo(np.int64).max
             np.minimum.at(left, at, segments[j] - 1)
             m_e = 1.0 / float(u[:, 2 * j] @ minv_u[:, 2 * j])
-            for seg, kk, cc in ((left, k_l, c_l), (right, k_r, c_r)):
-                s0, s1, s2 = mesh.normal_moments(theta, seg)
-                kk[:, j] = np.column_stack([s0, s1, s2])
-                # the mesh damping along the line of contact through the load centre
-                # v0 + lam w, lam = S1 / S0 (the mesh plane for a spur mesh)
-                c = 2.0 * self.mesh_damping_ratio * np.sqrt(s0 * m_e)
-                lam = s1 / s0
-                cc[:, j] = np.column_stack([c, c * lam, c * lam * lam])
+            zeta = self.mesh_damping_ratio
+            k_r[:, j], c_r[:, j] = _mesh_triples(mesh, zeta, m_e, theta, right)
+            # the left limits differ from the right ones at the switch nodes only
+            k_l[:, j], c_l[:, j] = k_r[:, j], c_r[:, j]
+            k_l[at, j], c_l[at, j] = _mesh_triples(mesh, zeta, m_e, theta[at], left[at])
 
         # the load on the output shaft, against its spin; the static state at mean stiffness
         basis = np.zeros((1, n_free))
@@ -697,6 +693,19 @@ class Drivetrain:
             natural_frequencies=fn,
             bearing=brg_info,
         )
+
+
+def _mesh_triples(
+    mesh: MeshSpec, zeta: float, m_e: float, theta: np.ndarray, seg: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """The mesh term's stiffness and damping triples at pinion angles ``theta`` in segments
+    ``seg``: (S0, S1, S2), and ``c (1, lam, lam^2)`` with ``c = 2 zeta sqrt(S0 m_e)`` along the
+    line of contact through the load centre v0 + lam w, lam = S1 / S0 (the mesh plane for a
+    spur mesh)."""
+    s0, s1, s2 = mesh.normal_moments(theta, seg)
+    c = 2.0 * zeta * np.sqrt(s0 * m_e)
+    lam = s1 / s0
+    return np.column_stack([s0, s1, s2]), np.column_stack([c, c * lam, c * lam * lam])
 
 
 _BASES: dict[str, tuple[np.ndarray, tuple | None]] = {}

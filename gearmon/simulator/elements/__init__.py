@@ -6,8 +6,8 @@ gear mesh between two shaft nodes, spur or helical slice by slice (:mod:`.mesh`)
 transverse crack inside a shaft element as a rank-2 stiffness term (:mod:`.crack`), their assembly
 into global mass, damping, gyroscopic and stiffness matrices with supports and the complex
 modes (:mod:`.assembly`), and the Craig-Bampton reduction that keeps the DOFs the time-varying
-and nonlinear elements act on (:mod:`.reduction`). Imports
-only ``numpy``, ``scipy`` and :mod:`gearmon.errors`. The finite-element drivetrain of the
+and nonlinear elements act on (:mod:`.reduction`). Imports ``numpy``, ``scipy``,
+:mod:`gearmon.errors` and, for the crack's breathing law, :mod:`gearmon.simulator.cracks.shaft`. The finite-element drivetrain of the
 datasets' second machine builds on it (:mod:`gearmon.simulator.drivetrain`); the lumped-pair
 dynamics do not use it yet.
 """

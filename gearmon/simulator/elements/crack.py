@@ -47,12 +47,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from gearmon.errors import ParameterError
+from gearmon.simulator.cracks.shaft import BREATHING_LAWS, closed_fraction, principal_to_fixed
 from gearmon.simulator.elements.shaft import ShaftElement
 
-__all__ = ["BREATHING_LAWS", "BreathingCrack"]
-
-#: the breathing laws: closed fraction of the crack angle phi
-BREATHING_LAWS = ("mayes_davies", "cos2")
+__all__ = ["BreathingCrack"]
 # the element DOFs of the x-z plane (u_x, theta_y) and the y-z plane (u_y, theta_x), and the
 # signs that turn the plane's slopes into those rotations (:meth:`ShaftElement.matrices`)
 _PLANES = (([0, 3, 5, 8], 1.0), ([1, 2, 6, 7], -1.0))
@@ -119,12 +117,9 @@ class BreathingCrack:
         return tuple(c / (1.0 + c * gkg) for c in (self.compliance_xi, self.compliance_eta))
 
     def closed_fraction(self, phi: np.ndarray) -> np.ndarray:
-        """f(phi) in [0, 1]: ``cos^2(phi / 2)`` (Mayes & Davies) or ``cos^2 phi`` (seed 003),
-        phi = 0 closed."""
-        phi = np.asarray(phi, dtype=float)
-        if self.breathing == "cos2":
-            return np.cos(phi) ** 2
-        return np.cos(0.5 * phi) ** 2
+        """f(phi) in [0, 1], phi = 0 closed (:func:`~gearmon.simulator.cracks.shaft.closed_fraction`
+        of its law)."""
+        return closed_fraction(self.breathing, phi)
 
     def increment(self, phi: np.ndarray, closed_direction: float = 0.5 * math.pi) -> np.ndarray:
         """The term's 2 x 2 matrix (xx, xy, yy) over :meth:`columns` at crack angles ``phi``
@@ -139,13 +134,4 @@ class BreathingCrack:
         phi = np.asarray(phi, dtype=float)
         k_xi, k_eta = self.open_stiffness
         w = -(1.0 - self.closed_fraction(phi))
-        psi = phi + closed_direction
-        c, s = np.cos(psi), np.sin(psi)
-        return np.stack(
-            [
-                w * (k_xi * c * c + k_eta * s * s),
-                w * (k_xi - k_eta) * c * s,
-                w * (k_xi * s * s + k_eta * c * c),
-            ],
-            axis=-1,
-        )
+        return principal_to_fixed(w * k_xi, w * k_eta, phi + closed_direction)

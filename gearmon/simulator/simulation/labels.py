@@ -306,8 +306,8 @@ def drivetrain_metadata(
                 {
                     "nodes": [c.node_1, c.node_2],
                     "depth_mm": 1e3 * c.depth,
-                    "depth_ratio": c.depth / c.diameter,
-                    "shaft_diameter_mm": 1e3 * c.diameter,
+                    "depth_ratio": c.depth / c.crack.element.outer_diameter,
+                    "shaft_diameter_mm": 1e3 * c.crack.element.outer_diameter,
                     "breathing": c.crack.breathing,
                     "open_stiffness_loss": list(c.crack.open_stiffness),
                 }

@@ -457,8 +457,7 @@ def helical_tvms_table(
     z = (np.arange(n) + 0.5) * b / n
     slice_pair = pair.transverse(face_width_mm=pair.face_width_mm / n)
     shift = z * math.tan(pair.base_helix_angle) / slice_pair.gear(0).rb
-    healthy = tvms_table(slice_pair, raw)
-    table = tvms_table(slice_pair, raw, tuple(cracks)) if cracks else healthy
+    table = tvms_table(slice_pair, raw, tuple(cracks))
     period = table.period
     # every slice's switches over the period, shifted to its place on the face
     brk = ((table.breaks[None, :] + shift[:, None]) % period).ravel()
@@ -481,7 +480,8 @@ def helical_tvms_table(
         s1 += z[i] * k
         s2 += z[i] ** 2 * k
     factor = 1.0
-    if opts.calibration == "iso6336":
+    if opts.calibration == "iso6336":  # against the healthy pair's mean
+        healthy = tvms_table(slice_pair, raw) if cracks else table
         factor = iso6336_stiffness(pair, load=tangential_load).k_mean / (n * healthy.mean())
     return HelicalTVMS(
         total=PiecewiseTVMS(period=period, breaks=brk, values=factor * s0),

@@ -130,17 +130,21 @@ def test_refusals_name_the_key(tables, match):
         scenario_from_dict(tables)
 
 
+#: a plain gear pair (the seed pair), for the refusals of drivetrain-only sensors
+GEAR_PAIR = {
+    "gear_pair": {
+        "module_mm": 1.5,
+        "teeth": [36, 90],
+        "face_width_mm": 12.0,
+        "bore_diameter_mm": [16.7, 41.8],
+    },
+    "operation": {"input_speed_rpm": 1500.0, "load_torque_nm": 250.0},
+}
+
+
 def test_a_gear_pair_refuses_the_drivetrains_sensor():
-    tables = {
-        "gear_pair": {
-            "module_mm": 1.5,
-            "teeth": [36, 90],
-            "face_width_mm": 12.0,
-            "bore_diameter_mm": [16.7, 41.8],
-        },
-        "operation": {"input_speed_rpm": 1500.0, "load_torque_nm": 250.0},
-        "sensor": {"sample_rate_hz": 20000.0, "duration_s": 0.1, "location": "housing_y"},
-    }
+    tables = {**GEAR_PAIR, "sensor": {"sample_rate_hz": 20000.0, "duration_s": 0.1,
+                                      "location": "housing_y"}}  # fmt: skip
     with pytest.raises(ScenarioError, match="is a \\[drivetrain\\]'s"):
         scenario_from_dict(tables)
 
@@ -238,16 +242,8 @@ def test_mesh_channels_carry_the_static_load():
     assert np.mean(f2) == pytest.approx(100.0 / rb4, rel=1e-3)
     assert np.mean(f1) == pytest.approx(100.0 / rb4 * rb3 / rb2, rel=1e-3)
     assert np.mean(r.channels["stage_1_dte_m"]) > 0
-    pair = {
-        "gear_pair": {
-            "module_mm": 1.5,
-            "teeth": [36, 90],
-            "face_width_mm": 12.0,
-            "bore_diameter_mm": [16.7, 41.8],
-        },
-        "operation": {"input_speed_rpm": 1500.0, "load_torque_nm": 250.0},
-        "sensor": {"sample_rate_hz": 20000.0, "duration_s": 0.1, "channels": ["stage_1_dte"]},
-    }
+    pair = {**GEAR_PAIR, "sensor": {"sample_rate_hz": 20000.0, "duration_s": 0.1,
+                                    "channels": ["stage_1_dte"]}}  # fmt: skip
     with pytest.raises(ScenarioError, match="is a \\[drivetrain\\]'s"):
         scenario_from_dict(pair)
 
